@@ -1,0 +1,62 @@
+"""The ``scaledskin`` command. Sits on top of everything; nothing imports it."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+from tqdm import tqdm
+
+from . import __version__
+from .design import DesignError, load_design
+from .studies.compression import compress
+
+__all__ = ["main"]
+
+
+def _fail(message: str, code: int = 2) -> None:
+    click.echo(f"scaledskin: {message}", err=True)
+    sys.exit(code)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="scaledskin")
+def main() -> None:
+    """Buckling, folding and jamming of soft membranes covered with rigid scales."""
+
+
+@main.command("compress")
+@click.argument("design_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--to", "to", type=float, required=True, help="final end shortening delta_L")
+@click.option("--steps", type=click.IntRange(min=1), default=100, show_default=True,
+              help="number of equal steps (each cut adaptively when needed)")
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="directory for compression.csv, summary.json and the figures")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def compress_command(design_file: Path, to: float, steps: int, out: Path, quiet: bool) -> None:
+    """Compress DESIGN_FILE (TOML) by end shortening from 0 to --to."""
+    try:
+        design = load_design(design_file)
+    except DesignError as exc:
+        _fail(str(exc))
+    with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
+        try:
+            result = compress(design, to=to, steps=steps,
+                              progress=lambda k: bar.update(k - bar.n))
+        except ValueError as exc:
+            _fail(str(exc))
+    result.save(out)
+    f_cr = result.critical_force
+    click.echo(
+        f"{result.status}: {len(result.end_shortening)} states to delta_L = "
+        f"{result.end_shortening[-1]:.6g}; F_cr = "
+        + (f"{f_cr:.6g}" if f_cr is not None else "not reached")
+        + f"; files in {out}"
+    )
+    if result.status != "converged":
+        _fail(f"compression stopped early: {result.message} (the states reached are saved)", 1)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,262 @@
+"""Validated, immutable design inputs: the membrane, its scales, imperfection, mesh, contact.
+
+A design is read from a TOML file (:func:`load_design`) or built from a mapping
+(:func:`design_from_dict`). Units are the user's, consistent throughout (the examples use
+mm, N and MPa, so energies are N mm). Every input error is raised as a :class:`DesignError`
+that names the key, the value and the fix; unknown keys are errors, so a typo is never
+silently ignored.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+__all__ = [
+    "Contact",
+    "Design",
+    "DesignError",
+    "Imperfection",
+    "Membrane",
+    "Mesh",
+    "ScaleGroup",
+    "design_from_dict",
+    "load_design",
+]
+
+
+class DesignError(ValueError):
+    """A design that cannot be simulated; the message names the key, the value and the fix."""
+
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=False)
+
+
+class Membrane(_Frozen):
+    """The soft strip: length ``L_m``, thickness ``t_m``, width ``w``, modulus ``E``.
+
+    ``second_moment`` (``I``) and ``area`` (``A``) default to ``w t_m^3 / 12`` and ``w t_m``.
+    """
+
+    length: PositiveFloat
+    thickness: PositiveFloat
+    width: PositiveFloat
+    modulus: PositiveFloat
+    second_moment: PositiveFloat | None = None
+    area: PositiveFloat | None = None
+
+    @property
+    def bending_stiffness(self) -> float:
+        """``E I``, force times length squared."""
+        second_moment = self.second_moment or self.width * self.thickness**3 / 12.0
+        return self.modulus * second_moment
+
+    @property
+    def axial_stiffness(self) -> float:
+        """``E A``, force."""
+        return self.modulus * (self.area or self.width * self.thickness)
+
+    @property
+    def euler_load(self) -> float:
+        """Clamped-clamped Euler load ``4 pi^2 E I / L_m^2``, force."""
+        return 4.0 * math.pi**2 * self.bending_stiffness / self.length**2
+
+
+class ScaleGroup(_Frozen):
+    """A group of identical rigid rectangular scales on one face (or both).
+
+    Either a uniform layout (``count`` and ``gap``: equal gaps between scales and at both
+    ends, so ``length = (L_m - (count + 1) gap) / count``) or an explicit one
+    (``positions``, the left ends ``x0`` of the scales, and ``length``).
+    """
+
+    face: Literal["top", "bottom", "both"]
+    thickness: PositiveFloat
+    contact_modulus: PositiveFloat
+    count: Annotated[int, Field(ge=1, strict=True)] | None = None
+    gap: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    positions: tuple[FiniteFloat, ...] | None = None
+    length: PositiveFloat | None = None
+
+    @model_validator(mode="after")
+    def _one_layout(self) -> ScaleGroup:
+        if self.positions is None:
+            if self.count is None or self.gap is None:
+                raise ValueError(
+                    "a scale group needs either `count` and `gap` (uniform layout) or "
+                    "`positions` and `length` (explicit layout)"
+                )
+            if self.length is not None:
+                raise ValueError(
+                    "`length` follows from `count` and `gap` in a uniform layout; "
+                    "remove it, or give `positions` instead of `count` and `gap`"
+                )
+        else:
+            if self.length is None:
+                raise ValueError("an explicit layout (`positions`) needs the scale `length`")
+            if self.gap is not None:
+                raise ValueError("`gap` is for uniform layouts; remove it when giving `positions`")
+            if len(self.positions) == 0:
+                raise ValueError("`positions` is empty; give at least one scale position")
+            if self.count is not None and self.count != len(self.positions):
+                raise ValueError(
+                    f"`count` = {self.count} but {len(self.positions)} positions are given; "
+                    "remove `count` or make them agree"
+                )
+        return self
+
+    @property
+    def faces(self) -> tuple[str, ...]:
+        """The faces this group covers, ``("top",)``, ``("bottom",)`` or both."""
+        return ("top", "bottom") if self.face == "both" else (self.face,)
+
+    def scale_starts(self, membrane_length: float) -> tuple[tuple[float, ...], float]:
+        """Left ends of the scales and their common length, in length units."""
+        if self.positions is not None:
+            return tuple(self.positions), float(self.length)
+        count, gap = int(self.count), float(self.gap)
+        length = (membrane_length - (count + 1) * gap) / count
+        return tuple(gap + i * (length + gap) for i in range(count)), length
+
+
+class Imperfection(_Frozen):
+    """Initial curvature of the free membrane, ``kappa* = kappa L_m`` (sign: + bows to +y)."""
+
+    curvature_star: FiniteFloat = 1e-4
+
+
+class Mesh(_Frozen):
+    """Discretisation of the free membrane segments.
+
+    Each free segment gets ``max(elements_per_segment, ceil(length / max_element_length))``
+    beam elements; ``max_element_length`` defaults to ``L_m / 40``, so a bare strip gets 40.
+    """
+
+    elements_per_segment: Annotated[int, Field(ge=1, le=10_000, strict=True)] = 8
+    max_element_length: PositiveFloat | None = None
+
+
+class Contact(_Frozen):
+    """Scale-to-scale contact law ``F_ct = c1 L w E_ct (delta_p / L)^c2``.
+
+    Below ``delta_p = regularization * L`` the force is replaced by a quadratic that matches
+    the force and its slope there (finite stiffness at first touch).
+    """
+
+    c1: PositiveFloat = 1.1
+    c2: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.23
+    regularization: Annotated[float, Field(gt=0, lt=0.1, allow_inf_nan=False)] = 1e-4
+
+
+class Design(_Frozen):
+    """A complete design: what the studies take as input, and carry in their results."""
+
+    membrane: Membrane
+    scales: tuple[ScaleGroup, ...] = ()
+    imperfection: Imperfection = Imperfection()
+    mesh: Mesh = Mesh()
+    contact: Contact = Contact()
+    name: str | None = None
+
+    @field_validator("scales", mode="before")
+    @classmethod
+    def _scales_list(cls, value: Any) -> Any:
+        return tuple(value) if isinstance(value, list) else value
+
+    @model_validator(mode="after")
+    def _layout_fits(self) -> Design:
+        from .model.layout import check_layout  # local: layout depends on this module
+
+        check_layout(self)
+        return self
+
+    @property
+    def element_length_limit(self) -> float:
+        """The longest free element, length units."""
+        return self.mesh.max_element_length or self.membrane.length / 40.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping that :func:`design_from_dict` reads back into the same design."""
+        return self.model_dump(mode="json", exclude_none=True)
+
+
+_FIXES = {
+    "greater_than": "give a positive number",
+    "greater_than_equal": "give a number at least as large as the bound",
+    "less_than": "give a smaller number",
+    "less_than_equal": "give a smaller number",
+    "finite_number": "give a finite number (not NaN or infinity)",
+    "extra_forbidden": "remove it or check its spelling",
+    "missing": "add it",
+    "literal_error": "use one of the allowed values",
+    "int_type": "give a whole number",
+    "float_type": "give a number",
+    "float_parsing": "give a number",
+}
+
+
+def _format_error(error: dict[str, Any]) -> str:
+    location = ".".join(str(part) for part in error["loc"]) or "(design)"
+    kind = error["type"]
+    if kind == "missing":
+        return f"`{location}` is missing; add it"
+    if kind == "value_error":
+        message = str(error["msg"]).removeprefix("Value error, ")
+        return f"`{location}`: {message}" if error["loc"] else message
+    value = error.get("input")
+    fix = _FIXES.get(kind, "fix the value")
+    if kind == "extra_forbidden":
+        return f"unknown key `{location}` (value {value!r}); {fix}"
+    return f"`{location}` = {value!r}: {error['msg'].lower()}; {fix}"
+
+
+def design_from_dict(data: dict[str, Any], source: str = "design") -> Design:
+    """Validate a mapping (as read from TOML) into a :class:`Design`.
+
+    Raises
+    ------
+    DesignError
+        With one line per problem, each naming the key, the value and the fix.
+    """
+    try:
+        return Design.model_validate(data)
+    except ValidationError as exc:
+        lines = [_format_error(error) for error in exc.errors()]
+        raise DesignError(f"{source}: invalid design\n  - " + "\n  - ".join(lines)) from None
+
+
+def load_design(path: str | Path) -> Design:
+    """Read and validate a TOML design file.
+
+    Raises
+    ------
+    DesignError
+        If the file is missing, is not valid TOML, or describes an invalid design.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise DesignError(f"{path}: cannot read the design file ({exc.strerror})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise DesignError(f"{path}: not valid TOML ({exc})") from None
+    data.setdefault("name", path.stem)
+    return design_from_dict(data, source=str(path))

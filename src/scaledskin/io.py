@@ -1,0 +1,112 @@
+"""Writing study results: CSV tables, a JSON summary, figures. Nothing here computes."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import __version__
+
+if TYPE_CHECKING:
+    from .studies.compression import CompressionResult
+
+__all__ = ["save_compression", "write_csv", "write_json"]
+
+
+def _clean(value: Any) -> Any:
+    """JSON-safe: numpy scalars to Python, NaN/inf to null, tuples to lists."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple | np.ndarray):
+        return [_clean(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def write_json(path: Path, data: dict[str, Any]) -> Path:
+    """Write ``data`` as indented JSON with sorted keys (stable across runs)."""
+    path.write_text(json.dumps(_clean(data), indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    return path
+
+
+def write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
+    """Write equal-length columns; floats with 12 significant digits (reproducible text)."""
+    names = list(columns)
+    rows = zip(*(np.asarray(columns[n]) for n in names), strict=True)
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(names)
+        for row in rows:
+            writer.writerow([_format(v) for v in row])
+    return path
+
+
+def _format(value: Any) -> str:
+    if isinstance(value, bool | np.bool_):
+        return str(int(value))
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    return f"{float(value) + 0.0:.12g}"  # + 0.0: no "-0" in the tables
+
+
+def compression_columns(result: CompressionResult) -> dict[str, np.ndarray]:
+    """The columns of ``compression.csv``."""
+    return {
+        "delta_L": result.end_shortening,
+        "delta_L_star": result.end_shortening_star,
+        "F_L": result.force,
+        "F_L_star": result.force_star,
+        "U": result.energy,
+        "U_membrane": result.membrane_energy,
+        "U_contact": result.contact_energy,
+        "y_mid": result.mid_deflection,
+        "n_contacts": result.n_contacts,
+        "stable": result.stable,
+    }
+
+
+def compression_summary(result: CompressionResult) -> dict[str, Any]:
+    """The content of ``summary.json``."""
+    membrane = result.design.membrane
+    return {
+        "software": {"name": "scaledskin", "version": __version__},
+        "design": result.design.to_dict(),
+        "study": {"kind": "compression", "to": result.requested_to,
+                  "steps": result.requested_steps, "settings": vars(result.settings)},
+        "status": result.status,
+        "message": result.message,
+        "F_cr": result.critical_force,
+        "euler_load": membrane.euler_load,
+        "F_cr_over_euler": (result.critical_force / membrane.euler_load
+                            if result.critical_force else None),
+        "converged_states": len(result.end_shortening),
+        "step_cuts": result.cuts,
+        "bifurcations_delta_L": list(result.bifurcations),
+        "final": {
+            "delta_L": result.end_shortening[-1] if len(result.end_shortening) else None,
+            "F_L": result.force[-1] if len(result.force) else None,
+            "U": result.energy[-1] if len(result.energy) else None,
+        },
+    }
+
+
+def save_compression(result: CompressionResult, directory: Path,
+                     profile_at: float | None = None) -> Path:
+    """Write every file of a compression study into ``directory`` (created if needed)."""
+    from . import plot
+
+    directory.mkdir(parents=True, exist_ok=True)
+    write_csv(directory / "compression.csv", compression_columns(result))
+    write_json(directory / "summary.json", compression_summary(result))
+    if len(result.end_shortening):
+        plot.compression_curve(result, directory / "compression.png")
+        plot.shapes(result, directory / "shapes.png")
+    return directory

@@ -1,0 +1,230 @@
+"""From a :class:`~scaledskin.design.Design` to a discrete model: DOFs, elements, bodies.
+
+Unknowns (SPEC section 2): the interior nodes of the free membrane segments, 3 DOF each
+``(x, y, theta)``, and one body per bonded region, 3 DOF each ``(X, Y, Theta)``: the current
+position of its reference point and its rotation increment. The two clamps are bodies too,
+with all DOFs prescribed. A segment's end node is tied to its body by the rigid-body map
+``node = (X, Y) + R(Theta) o0``, ``theta = Theta``; for a clamp ``o0 = 0``. DOFs are
+numbered along the membrane, so the beam part of the tangent is banded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..design import Design
+from .geometry import arc_points, rotation
+from .layout import ScalePlacement, bonded_regions, free_segments, placements
+
+__all__ = ["Body", "MembranePoint", "Model", "build_model"]
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body (bonded region with its scales) or a clamp.
+
+    ``polygons`` are the scales' reference vertices relative to ``reference_point``, each
+    (4, 2) and counter-clockwise; ``scale_lengths`` their lengths ``L`` (length units).
+    """
+
+    dofs: np.ndarray
+    reference_point: np.ndarray
+    s_range: tuple[float, float]
+    polygons: tuple[np.ndarray, ...]
+    scale_lengths: tuple[float, ...]
+    contact_moduli: tuple[float, ...]
+    is_clamp: bool
+    edge_offsets: np.ndarray  # (2, 2): the bonded membrane's ends relative to the reference
+
+
+@dataclass(frozen=True)
+class MembranePoint:
+    """A material point of the membrane centre line: ``position = q[dofs[:2]] + R o0``."""
+
+    dofs: np.ndarray
+    offset: np.ndarray
+    s: float
+
+    def position(self, q: np.ndarray) -> np.ndarray:
+        """Current (x, y) of the point, length units."""
+        return q[self.dofs[:2]] + rotation(q[self.dofs[2]]) @ self.offset
+
+
+@dataclass(frozen=True)
+class Model:
+    """The discrete model; immutable, shared by every solver step.
+
+    Element arrays have one row per beam element: ``element_dofs`` (n_e, 6) global DOF
+    indices of its two ends, ``element_offsets`` (n_e, 2, 2) the rigid-map offsets ``o0``
+    of its ends (zero for free nodes and clamps), ``l0``, ``beta0``, ``ea``, ``ei`` (n_e,).
+    """
+
+    design: Design
+    n_dof: int
+    q_ref: np.ndarray
+    is_rotation: np.ndarray
+    element_dofs: np.ndarray
+    element_offsets: np.ndarray
+    l0: np.ndarray
+    beta0: np.ndarray
+    ea: np.ndarray
+    ei: np.ndarray
+    node_points: tuple[MembranePoint, ...]
+    bodies: tuple[Body, ...]
+    free_dofs: np.ndarray
+    driven_dof: int
+    midpoint: MembranePoint
+    hessian_index: np.ndarray
+
+    @property
+    def rigid_bodies(self) -> tuple[Body, ...]:
+        """The bonded regions (not the clamps)."""
+        return tuple(b for b in self.bodies if not b.is_clamp)
+
+    @property
+    def curvature(self) -> float:
+        return self.design.imperfection.curvature_star / self.design.membrane.length
+
+    @property
+    def energy_scale(self) -> float:
+        """``E I / L_m``, the scale of bending energies (force length)."""
+        return self.design.membrane.bending_stiffness / self.design.membrane.length
+
+    @property
+    def dof_scale(self) -> np.ndarray:
+        """Length units for positions, 1 for rotations: makes residuals and increments
+        dimensionless together with :attr:`energy_scale`."""
+        return np.where(self.is_rotation, 1.0, self.design.membrane.length)
+
+
+def _segment_nodes(a: float, b: float, design: Design) -> np.ndarray:
+    """Arc-length coordinates of a free segment's nodes, with a node at ``L_m / 2``."""
+    half = 0.5 * design.membrane.length
+    limit = design.element_length_limit
+    pieces = [(a, half), (half, b)] if a < half < b else [(a, b)]
+    count = max(design.mesh.elements_per_segment, math.ceil((b - a) / limit - 1e-9))
+    nodes = [a]
+    for lo, hi in pieces:
+        n = max(1, round(count * (hi - lo) / (b - a)))
+        nodes.extend(np.linspace(lo, hi, n + 1)[1:])
+    return np.array(nodes)
+
+
+def _scale_polygon(scale: ScalePlacement, design: Design, s_mid: float, angle: float):
+    half_t = 0.5 * design.membrane.thickness
+    y0, y1 = (half_t, half_t + scale.thickness) if scale.face == "top" else (
+        -half_t - scale.thickness, -half_t)
+    x0, x1 = scale.x0 - s_mid, scale.x1 - s_mid
+    local = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])  # counter-clockwise
+    return local @ rotation(angle).T
+
+
+class _Numbering:
+    """Hands out DOF indices along the membrane."""
+
+    def __init__(self):
+        self.count = 0
+        self.rotation: list[bool] = []
+
+    def take(self) -> np.ndarray:
+        dofs = np.arange(self.count, self.count + 3)
+        self.count += 3
+        self.rotation.extend([False, False, True])
+        return dofs
+
+
+def _make_body(numbering, design, s0, s1, scales, is_clamp) -> Body:
+    length, curvature = design.membrane.length, design.imperfection.curvature_star
+    s_mid = 0.5 * (s0 + s1)
+    x, y, angle = arc_points(np.array([s_mid, s0, s1]), length, curvature / length)
+    reference = np.array([x[0], y[0]])
+    polygons = tuple(_scale_polygon(s, design, s_mid, angle[0]) for s in scales)
+    edges = np.array([[x[1], y[1]], [x[2], y[2]]]) - reference
+    return Body(numbering.take(), reference, (s0, s1), polygons,
+                tuple(s.length for s in scales), tuple(s.contact_modulus for s in scales),
+                is_clamp, edges)
+
+
+def build_model(design: Design) -> Model:
+    """Discretise a design: number the DOFs, mesh the free segments, set the bodies."""
+    membrane = design.membrane
+    length, curvature = membrane.length, design.imperfection.curvature_star / membrane.length
+    scales = placements(design)
+    regions = bonded_regions(scales)
+    numbering = _Numbering()
+    bodies = [_make_body(numbering, design, 0.0, 0.0, (), True)]
+    elements, points = [], []
+    for k, (a, b) in enumerate(free_segments(length, regions)):
+        s_nodes = _segment_nodes(a, b, design)
+        xs, ys, _ = arc_points(s_nodes, length, curvature)
+        ends = [(bodies[-1], None)]
+        for i in range(1, len(s_nodes) - 1):
+            ends.append((None, numbering.take()))
+        if k < len(regions):
+            region = regions[k]
+            nxt = _make_body(numbering, design, region.x0, region.x1,
+                             tuple(scales[i] for i in region.scales), False)
+        else:
+            nxt = _make_body(numbering, design, length, length, (), True)
+        bodies.append(nxt)
+        ends.append((nxt, None))
+        seg_points = []
+        for (body, dofs), x, y, s in zip(ends, xs, ys, s_nodes, strict=True):
+            if body is None:
+                seg_points.append(MembranePoint(dofs, np.zeros(2), float(s)))
+            else:
+                offset = np.array([x, y]) - body.reference_point
+                seg_points.append(MembranePoint(body.dofs, offset, float(s)))
+        points.extend(seg_points if not points else seg_points[1:])
+        elements.extend(zip(seg_points[:-1], seg_points[1:], strict=True))
+    return _finish(design, numbering, bodies, elements, points)
+
+
+def _finish(design, numbering, bodies, elements, points) -> Model:
+    membrane = design.membrane
+    n_dof = numbering.count
+    q_ref = np.zeros(n_dof)
+    for body in bodies:
+        q_ref[body.dofs[:2]] = body.reference_point
+    body_starts = {int(b.dofs[0]) for b in bodies}
+    for p in points:
+        if int(p.dofs[0]) not in body_starts:
+            q_ref[p.dofs[:2]] = _ref_position(p, design)
+    element_dofs = np.array([np.concatenate([a.dofs, b.dofs]) for a, b in elements])
+    offsets = np.array([[a.offset, b.offset] for a, b in elements])
+    start = np.array([_ref_position(a, design) for a, _ in elements])
+    end = np.array([_ref_position(b, design) for _, b in elements])
+    chord = end - start
+    n_e = len(elements)
+    fixed = np.concatenate([bodies[0].dofs, bodies[-1].dofs])
+    free = np.setdiff1d(np.arange(n_dof), fixed)
+    index = (element_dofs[:, :, None] * n_dof + element_dofs[:, None, :]).ravel()
+    midpoint = _midpoint(design, bodies, points)
+    return Model(
+        design=design, n_dof=n_dof, q_ref=q_ref, is_rotation=np.array(numbering.rotation),
+        element_dofs=element_dofs, element_offsets=offsets,
+        l0=np.hypot(chord[:, 0], chord[:, 1]), beta0=np.arctan2(chord[:, 1], chord[:, 0]),
+        ea=np.full(n_e, membrane.axial_stiffness), ei=np.full(n_e, membrane.bending_stiffness),
+        node_points=tuple(points), bodies=tuple(bodies), free_dofs=free,
+        driven_dof=int(bodies[-1].dofs[0]), midpoint=midpoint, hessian_index=index,
+    )
+
+
+def _ref_position(point: MembranePoint, design: Design) -> np.ndarray:
+    length = design.membrane.length
+    x, y, _ = arc_points(np.array([point.s]), length, design.imperfection.curvature_star / length)
+    return np.array([x[0], y[0]])
+
+
+def _midpoint(design, bodies, points) -> MembranePoint:
+    """The material point at ``s = L_m / 2``: a node, or a point of a rigid body."""
+    half = 0.5 * design.membrane.length
+    for p in points:
+        if abs(p.s - half) < 1e-9 * design.membrane.length:
+            return p
+    body = next(b for b in bodies if b.s_range[0] <= half <= b.s_range[1])
+    offset = _ref_position(MembranePoint(body.dofs, np.zeros(2), half), design)
+    return MembranePoint(body.dofs, offset - body.reference_point, half)

@@ -1,0 +1,83 @@
+"""The total potential of a model and its exact derivatives with respect to all DOFs.
+
+``Pi(q) = U_membrane(q) + U_contact(q)``; prescribed displacements are imposed by the
+solver on the DOFs themselves, so their work appears as reactions (the gradient at those
+DOFs). Beam ends tied to a rigid body go through the rigid-body map
+``(x, y, theta) = (X + o_x(Theta), Y + o_y(Theta), Theta)``, ``o = R(Theta) o0``: the chain
+rule adds ``J^T H J`` and the curvature of the map, ``g_x d2x/dTheta2 + g_y d2y/dTheta2``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import Model
+from .beam import beam_energy, beam_energy_gradient_hessian
+from .contact_assembly import contact_energy, contact_terms
+
+__all__ = ["Evaluation", "energy", "evaluate"]
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Energy (force length), gradient (n_dof,) and dense Hessian (n_dof, n_dof) at ``q``."""
+
+    energy: float
+    membrane_energy: float
+    contact_energy: float
+    gradient: np.ndarray
+    hessian: np.ndarray | None
+    contacts: tuple = ()
+
+
+def _element_dofs(model: Model, q: np.ndarray):
+    """Element node coordinates (n_e, 6) through the rigid map, and current offsets."""
+    qe = q[model.element_dofs]
+    theta = qe[:, [2, 5]]
+    c, s = np.cos(theta), np.sin(theta)
+    o0 = model.element_offsets
+    ox = c * o0[:, :, 0] - s * o0[:, :, 1]
+    oy = s * o0[:, :, 0] + c * o0[:, :, 1]
+    qe = qe.copy()
+    qe[:, [0, 3]] += ox
+    qe[:, [1, 4]] += oy
+    return qe, ox, oy
+
+
+def membrane_energy(model: Model, q: np.ndarray) -> float:
+    """Strain energy of the membrane, force length."""
+    qe, _, _ = _element_dofs(model, q)
+    return float(beam_energy(qe, model.l0, model.beta0, model.ea, model.ei).sum())
+
+
+def _membrane_terms(model: Model, q: np.ndarray, with_hessian: bool):
+    qe, ox, oy = _element_dofs(model, q)
+    u_e, g_e, h_e = beam_energy_gradient_hessian(qe, model.l0, model.beta0, model.ea, model.ei)
+    # J = d(node coords)/d(DOFs): identity plus the rotation column of the rigid map
+    jac = np.broadcast_to(np.eye(6), h_e.shape).copy()
+    jac[:, 0, 2], jac[:, 1, 2] = -oy[:, 0], ox[:, 0]
+    jac[:, 3, 5], jac[:, 4, 5] = -oy[:, 1], ox[:, 1]
+    g_q = np.einsum("eij,ei->ej", jac, g_e)
+    n = model.n_dof
+    gradient = np.bincount(model.element_dofs.ravel(), g_q.ravel(), minlength=n)
+    if not with_hessian:
+        return float(u_e.sum()), gradient, None
+    h_q = np.einsum("eki,ekl,elj->eij", jac, h_e, jac)
+    h_q[:, 2, 2] -= g_e[:, 0] * ox[:, 0] + g_e[:, 1] * oy[:, 0]
+    h_q[:, 5, 5] -= g_e[:, 3] * ox[:, 1] + g_e[:, 4] * oy[:, 1]
+    hessian = np.bincount(model.hessian_index, h_q.ravel(), minlength=n * n).reshape(n, n)
+    return float(u_e.sum()), gradient, hessian
+
+
+def energy(model: Model, q: np.ndarray) -> float:
+    """Total potential ``U_membrane + U_contact`` at ``q``, force length."""
+    return membrane_energy(model, q) + contact_energy(model, q)
+
+
+def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True) -> Evaluation:
+    """Energy, gradient and (optionally) Hessian of the total potential at ``q``."""
+    u_m, gradient, hessian = _membrane_terms(model, q, with_hessian)
+    u_c, contacts = contact_terms(model, q, gradient, hessian)
+    return Evaluation(u_m + u_c, u_m, u_c, gradient, hessian, contacts)

@@ -1,0 +1,117 @@
+"""Where the scales sit: placements, bonded (rigid) regions and free membrane segments.
+
+A bonded region is a maximal x-interval covered by at least one scale on either face; the
+membrane there is rigid and, with every scale on it, forms one rigid body. The membrane
+between regions (and between a clamp and the first region) is free and is meshed with beams.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..design import Design
+
+__all__ = ["BondedRegion", "ScalePlacement", "check_layout", "free_segments", "placements"]
+
+#: shortest free membrane segment the mesh resolves, as a fraction of ``L_m``
+MIN_FREE_FRACTION = 1e-4
+
+
+@dataclass(frozen=True)
+class ScalePlacement:
+    """One rigid rectangular scale: ``x0 <= x <= x0 + length`` on ``face``, length units."""
+
+    face: str
+    x0: float
+    length: float
+    thickness: float
+    contact_modulus: float
+    group: int
+
+    @property
+    def x1(self) -> float:
+        return self.x0 + self.length
+
+
+@dataclass(frozen=True)
+class BondedRegion:
+    """A rigid body: the membrane on ``[x0, x1]`` and the scales bonded to it."""
+
+    x0: float
+    x1: float
+    scales: tuple[int, ...]  # indices into :func:`placements`
+
+
+def placements(design: Design) -> tuple[ScalePlacement, ...]:
+    """Every scale of the design, sorted by face then position."""
+    result = []
+    for group_index, group in enumerate(design.scales):
+        starts, length = group.scale_starts(design.membrane.length)
+        for face in group.faces:
+            for x0 in starts:
+                result.append(
+                    ScalePlacement(face, x0, length, group.thickness, group.contact_modulus,
+                                   group_index)
+                )
+    return tuple(sorted(result, key=lambda s: (s.face, s.x0)))
+
+
+def bonded_regions(scales: tuple[ScalePlacement, ...]) -> tuple[BondedRegion, ...]:
+    """Merge the x-intervals of all scales (any face) into rigid bodies, left to right."""
+    order = sorted(range(len(scales)), key=lambda i: scales[i].x0)
+    regions: list[list] = []
+    for i in order:
+        scale = scales[i]
+        if regions and scale.x0 <= regions[-1][1]:
+            regions[-1][1] = max(regions[-1][1], scale.x1)
+            regions[-1][2].append(i)
+        else:
+            regions.append([scale.x0, scale.x1, [i]])
+    return tuple(BondedRegion(a, b, tuple(idx)) for a, b, idx in regions)
+
+
+def free_segments(length: float, regions: tuple[BondedRegion, ...]) -> tuple[tuple[float, float], ...]:
+    """The free membrane intervals between the clamps and the bonded regions."""
+    edges = [0.0] + [v for r in regions for v in (r.x0, r.x1)] + [length]
+    return tuple((edges[2 * i], edges[2 * i + 1]) for i in range(len(edges) // 2))
+
+
+def _check_face(scales: list[ScalePlacement], length: float, min_free: float) -> None:
+    for number, scale in enumerate(scales, start=1):
+        where = f"{scale.face} scale {number} (group {scale.group + 1})"
+        if scale.length <= 0:
+            raise ValueError(
+                f"{where} has length {scale.length:.6g}: the scales do not fit on the membrane; "
+                "reduce `count` or `gap`"
+            )
+        if scale.x0 < min_free or scale.x1 > length - min_free:
+            raise ValueError(
+                f"{where} spans x = {scale.x0:.6g} to {scale.x1:.6g} but the free membrane "
+                f"runs from 0 to {length:.6g} and needs a gap of at least {min_free:.3g} at each "
+                "clamp; move it inward or shorten it"
+            )
+    for number, (left, right) in enumerate(zip(scales, scales[1:], strict=False), start=1):
+        if right.x0 < left.x1 + min_free:
+            raise ValueError(
+                f"scales overlap on the {left.face} face: scale {number} ends at "
+                f"x = {left.x1:.6g} but scale {number + 1} starts at x = {right.x0:.6g} "
+                f"(gaps below {min_free:.3g} cannot be meshed); reduce count, length or gap"
+            )
+
+
+def check_layout(design: Design) -> None:
+    """Raise ``ValueError`` (a clear message) if the scales do not fit or cannot be meshed."""
+    length = design.membrane.length
+    min_free = MIN_FREE_FRACTION * length
+    scales = placements(design)
+    for face in ("top", "bottom"):
+        _check_face([s for s in scales if s.face == face], length, min_free)
+    for a, b in free_segments(length, bonded_regions(scales)):
+        if b - a < min_free:
+            raise ValueError(
+                f"the free membrane between x = {a:.6g} and {b:.6g} is shorter than the "
+                f"{min_free:.3g} the mesh can resolve (scales on opposite faces almost meet); "
+                "align them or widen the gap"
+            )

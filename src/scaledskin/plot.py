@@ -1,0 +1,84 @@
+"""Figures of study results (matplotlib, non-interactive backend). Nothing imports this
+module except the CLI and the results' ``save`` methods."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import Polygon  # noqa: E402
+
+from .model.geometry import rotation  # noqa: E402
+
+if TYPE_CHECKING:
+    from .model.assembly import Model
+    from .studies.compression import CompressionResult
+
+__all__ = ["compression_curve", "draw_state", "shapes"]
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def compression_curve(result: CompressionResult, path: Path) -> Path:
+    """Axial force against end shortening, with ``F_cr`` and the Euler load marked."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(result.end_shortening, result.force, "-", lw=1.8, label=result.design.name or "design")
+    euler = result.design.membrane.euler_load
+    ax.axhline(euler, color="0.5", ls=":", lw=1, label=r"bare Euler load $4\pi^2EI/L_m^2$")
+    if result.critical_force is not None:
+        ax.axhline(result.critical_force, color="C3", ls="--", lw=1,
+                   label=f"$F_{{cr}}$ = {result.critical_force:.4g}")
+    ax.set_xlabel(r"end shortening $\delta_L$")
+    ax.set_ylabel(r"axial force $F_L$")
+    ax.set_title(f"compression ({result.status})")
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def membrane_line(model: Model, q: np.ndarray) -> np.ndarray:
+    """Current (x, y) of every membrane node, (n, 2), length units."""
+    return np.array([p.position(q) for p in model.node_points])
+
+
+def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=None):
+    """Draw the membrane centre line, the scales and the contact points of one state."""
+    line = membrane_line(model, q)
+    ax.plot(line[:, 0], line[:, 1], "-", color=color, lw=1.5, label=label)
+    for body in model.rigid_bodies:
+        centre = q[body.dofs[:2]]
+        turn = rotation(q[body.dofs[2]])
+        edges = centre + body.edge_offsets @ turn.T
+        ax.plot(edges[:, 0], edges[:, 1], "-", color=color, lw=2.5)
+        for poly in body.polygons:
+            verts = centre + poly @ turn.T
+            ax.add_patch(Polygon(verts, closed=True, fc=color, ec="k", lw=0.5, alpha=0.35))
+    for contact in contacts:
+        ax.plot(*contact.point, "o", color="C3", ms=3)
+
+
+def shapes(result: CompressionResult, path: Path, count: int = 5) -> Path:
+    """Deformed shapes at ``count`` states evenly spread over the run."""
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    n = len(result.states)
+    picks = sorted({int(round(i)) for i in np.linspace(0, n - 1, min(count, n))})
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(picks)))
+    for color, i in zip(colors, picks, strict=True):
+        draw_state(ax, result.model, result.states[i], color=color, contacts=result.contacts[i],
+                   label=rf"$\delta_L$ = {result.end_shortening[i]:.3g}")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title("deformed shapes")
+    return _save(fig, path)

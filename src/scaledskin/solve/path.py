@@ -1,0 +1,154 @@
+"""Equilibrium paths under a prescribed parameter, with adaptive steps and branch switching.
+
+A path is a sequence of converged states at increasing values of one parameter ``t`` (the
+end shortening, a probe displacement, ...) that the caller imposes through
+``prescribe(q, t)``. Each step starts from a secant predictor; a step that does not converge
+is halved and retried from the last converged state, and the step grows back after easy
+steps. At every converged state the tangent on the free DOFs is factorised: if it is not
+positive definite the state is unstable, and the follower moves along the lowest
+eigenvector (the side chosen by ``bias``) to the energy minimum on that line, re-converges,
+and records a bifurcation. Failure is a status with every converged state kept.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from .newton import NewtonResult, SolverSettings, factorize, newton
+
+__all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What the path follower needs: the objective and how the DOFs are scaled and split.
+
+    ``evaluate(q, with_hessian)`` returns an object with ``energy``, ``gradient`` and
+    ``hessian``; ``prescribe(q, t)`` returns a copy of ``q`` with the prescribed DOFs at
+    their values for parameter ``t``; ``bias(q)`` is a vector whose sign of projection on
+    an unstable eigenvector picks the side of a branch switch.
+    """
+
+    evaluate: Callable
+    prescribe: Callable
+    free: np.ndarray
+    scale: np.ndarray
+    energy_scale: float
+    bias: Callable | None = None
+
+
+@dataclass(frozen=True)
+class PathPoint:
+    """One converged state: parameter ``t``, DOFs ``q``, its ``evaluation``."""
+
+    t: float
+    q: np.ndarray
+    evaluation: object
+    iterations: int
+    stable: bool
+
+
+@dataclass(frozen=True)
+class PathResult:
+    """All converged states of a path and how it ended."""
+
+    points: tuple[PathPoint, ...]
+    status: str
+    message: str = ""
+    cuts: int = 0
+    bifurcations: tuple[float, ...] = field(default_factory=tuple)
+
+
+def _solve(problem: Problem, q_start, t, settings) -> NewtonResult:
+    q0 = problem.prescribe(q_start, t)
+    return newton(problem.evaluate, q0, problem.free, problem.scale, problem.energy_scale,
+                  settings)
+
+
+def _is_stable(problem: Problem, result: NewtonResult) -> bool:
+    free = problem.free
+    return factorize(result.evaluation.hessian[np.ix_(free, free)]) is not None
+
+
+def _lowest_mode(problem: Problem, result: NewtonResult) -> np.ndarray:
+    free = problem.free
+    h_ff = result.evaluation.hessian[np.ix_(free, free)]
+    _, vectors = scipy.linalg.eigh(h_ff, subset_by_index=[0, 0])
+    mode = vectors[:, 0] / np.max(np.abs(vectors[:, 0] / problem.scale[free]))
+    if problem.bias is not None and np.dot(mode, problem.bias(result.q)[free]) < 0.0:
+        mode = -mode
+    return mode
+
+
+def _descend_along(problem: Problem, q: np.ndarray, mode: np.ndarray) -> np.ndarray:
+    """The lowest-energy point on ``q + a mode`` over a geometric ladder of amplitudes."""
+    best_q, best_u = q, problem.evaluate(q, False).energy
+    amplitude = 1e-5
+    while amplitude < 2.0:
+        trial = q.copy()
+        trial[problem.free] += amplitude * mode
+        u = problem.evaluate(trial, False).energy
+        if not np.isfinite(u) or u > best_u:
+            break
+        best_q, best_u = trial, u
+        amplitude *= 1.5
+    return best_q
+
+
+def _leave_unstable(problem, result, t, settings):
+    """Branch switch: move off an unstable equilibrium to a stable one at the same ``t``."""
+    for _ in range(settings.max_branch_switches):
+        mode = _lowest_mode(problem, result)
+        moved = _solve(problem, _descend_along(problem, result.q, mode), t, settings)
+        if not moved.converged:
+            return result, False
+        result = moved
+        if _is_stable(problem, result):
+            return result, True
+    return result, False
+
+
+def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
+                settings: SolverSettings, progress: Callable | None = None) -> PathResult:
+    """Follow the equilibrium path through the parameter values ``targets`` (increasing or
+    decreasing), recording every converged state (sub-steps included)."""
+    first = _solve(problem, q_start, targets[0], settings)
+    if not first.converged:
+        return PathResult((), "diverged", f"no equilibrium at the start t = {targets[0]:.6g}")
+    points = [PathPoint(float(targets[0]), first.q, first.evaluation, first.iterations,
+                        _is_stable(problem, first))]
+    cuts, bifurcations = 0, []
+    velocity = np.zeros_like(q_start)
+    for k in range(1, len(targets)):
+        nominal = targets[k] - targets[k - 1]
+        h = nominal
+        consecutive = 0
+        while (targets[k] - points[-1].t) * np.sign(nominal) > 1e-12 * abs(nominal):
+            h = np.sign(nominal) * min(abs(h), abs(targets[k] - points[-1].t))
+            t = points[-1].t + h
+            result = _solve(problem, points[-1].q + velocity * h, t, settings)
+            if not result.converged:
+                cuts, consecutive, h = cuts + 1, consecutive + 1, 0.5 * h
+                if consecutive > settings.max_cuts:
+                    return PathResult(tuple(points), "diverged",
+                                      f"no convergence near t = {t:.6g} after {consecutive} "
+                                      "step cuts", cuts, tuple(bifurcations))
+                continue
+            stable = _is_stable(problem, result) if settings.stability_check else True
+            velocity = (result.q - points[-1].q) / h
+            if not stable:
+                result, stable = _leave_unstable(problem, result, t, settings)
+                bifurcations.append(float(t))
+                velocity = np.zeros_like(velocity)  # the secant across a switch overshoots
+            points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,
+                                    stable))
+            if consecutive == 0:
+                h = np.sign(nominal) * min(2.0 * abs(h), abs(nominal))
+            consecutive = 0
+        if progress is not None:
+            progress(k)
+    return PathResult(tuple(points), "converged", "", cuts, tuple(bifurcations))

@@ -1,0 +1,180 @@
+"""Compression study (SPEC 3.1): prescribed end shortening, axial reaction, energy, shape.
+
+``compress(design, to, steps)`` is a pure function of the design and its settings: it builds
+the model, follows the equilibrium path from ``delta_L = 0`` to ``to`` in equal steps
+(cut and regrown where needed) and returns a :class:`CompressionResult` with one entry per
+converged state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..design import Design
+from ..model.assembly import Model, build_model
+from ..model.energy import evaluate
+from ..solve.newton import SolverSettings
+from ..solve.path import PathResult, Problem, follow_path
+
+__all__ = ["CompressionResult", "compress", "critical_force"]
+
+
+def compression_problem(model: Model) -> Problem:
+    """The model under displacement control of the right clamp's x (``delta_L = t``)."""
+    x_end = model.q_ref[model.driven_dof]
+    # the imperfection picks the side: past F_cr the near-straight branch bows the other way
+    imperfection = np.where(np.arange(model.n_dof) % 3 == 1, model.q_ref, 0.0)
+
+    def prescribe(q: np.ndarray, t: float) -> np.ndarray:
+        q = q.copy()
+        fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
+        q[fixed] = model.q_ref[fixed]
+        q[model.driven_dof] = x_end - t
+        return q
+
+    return Problem(
+        evaluate=lambda q, with_hessian=True: evaluate(model, q, with_hessian),
+        prescribe=prescribe,
+        free=model.free_dofs,
+        scale=model.dof_scale,
+        energy_scale=model.energy_scale,
+        bias=lambda q: imperfection,
+    )
+
+
+def critical_force(end_shortening: np.ndarray, force: np.ndarray) -> float | None:
+    """Critical force at the knee of a force / end-shortening curve.
+
+    The knee is the first step whose secant stiffness falls below half the initial one;
+    ``F_cr`` is where the initial (pre-buckling) line meets a line fitted to the next few
+    post-buckling points. ``None`` if the curve has no knee.
+    """
+    d, f = np.asarray(end_shortening, float), np.asarray(force, float)
+    if len(d) < 4:
+        return None
+    slopes = np.diff(f) / np.diff(d)
+    k0 = slopes[0]
+    soft = np.nonzero(slopes < 0.5 * k0)[0]
+    if k0 <= 0 or len(soft) == 0 or soft[0] + 2 >= len(d):
+        return None
+    knee = soft[0]
+    post = slice(knee + 1, min(knee + 5, len(d)))
+    k1, f1 = np.polyfit(d[post], f[post], 1)
+    pre_slope, pre_f0 = k0, f[0] - k0 * d[0]
+    delta_cross = (f1 - pre_f0) / (pre_slope - k1)
+    return float(pre_f0 + pre_slope * delta_cross)
+
+
+@dataclass(frozen=True)
+class CompressionResult:
+    """One compression run: arrays with one entry per converged state.
+
+    Attributes
+    ----------
+    end_shortening, force : arrays, length and force (compressive reaction positive)
+    energy, membrane_energy, contact_energy : arrays, force length
+    mid_deflection : array, transverse displacement of the mid-point, length
+    states : tuple of (n_dof,) arrays, the DOFs of each state
+    status : ``"converged"`` or ``"diverged"`` (with ``message``)
+    """
+
+    design: Design
+    model: Model = field(repr=False)
+    end_shortening: np.ndarray
+    force: np.ndarray
+    energy: np.ndarray
+    membrane_energy: np.ndarray
+    contact_energy: np.ndarray
+    mid_deflection: np.ndarray
+    n_contacts: np.ndarray
+    stable: np.ndarray
+    states: tuple = field(repr=False)
+    contacts: tuple = field(repr=False)
+    status: str = "converged"
+    message: str = ""
+    cuts: int = 0
+    bifurcations: tuple[float, ...] = ()
+    requested_to: float = 0.0
+    requested_steps: int = 0
+    settings: SolverSettings = SolverSettings()
+    version: str = __version__
+
+    @property
+    def end_shortening_star(self) -> np.ndarray:
+        """``delta_L / L_m``."""
+        return self.end_shortening / self.design.membrane.length
+
+    @property
+    def force_star(self) -> np.ndarray:
+        """``F_L L_m^2 / (E I)``."""
+        m = self.design.membrane
+        return self.force * m.length**2 / m.bending_stiffness
+
+    @property
+    def critical_force(self) -> float | None:
+        """``F_cr`` from the knee of the curve (:func:`critical_force`), force units."""
+        return critical_force(self.end_shortening, self.force)
+
+    def save(self, directory: str | Path, profile_at: float | None = None) -> Path:
+        """Write ``compression.csv``, ``summary.json``, ``compression.png``, ``shapes.png``."""
+        from ..io import save_compression
+
+        return save_compression(self, Path(directory), profile_at=profile_at)
+
+
+def _result(design, model, path: PathResult, to, steps, settings) -> CompressionResult:
+    pts = path.points
+    ev = [p.evaluation for p in pts]
+    mid0 = model.midpoint.position(model.q_ref)[1]
+    return CompressionResult(
+        design=design, model=model,
+        end_shortening=np.array([p.t for p in pts]),
+        force=np.array([-e.gradient[model.driven_dof] for e in ev]),
+        energy=np.array([e.energy for e in ev]),
+        membrane_energy=np.array([e.membrane_energy for e in ev]),
+        contact_energy=np.array([e.contact_energy for e in ev]),
+        mid_deflection=np.array([model.midpoint.position(p.q)[1] - mid0 for p in pts]),
+        n_contacts=np.array([len(e.contacts) for e in ev], dtype=int),
+        stable=np.array([p.stable for p in pts], dtype=bool),
+        states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
+        status=path.status, message=path.message, cuts=path.cuts,
+        bifurcations=path.bifurcations, requested_to=float(to), requested_steps=int(steps),
+        settings=settings,
+    )
+
+
+def compress(design: Design, to: float, steps: int = 100,
+             settings: SolverSettings | None = None, progress=None) -> CompressionResult:
+    """Compress a design by end shortening from 0 to ``to`` in ``steps`` equal steps.
+
+    Parameters
+    ----------
+    design : Design
+    to : float
+        Final end shortening ``delta_L``, length units (> 0, < ``L_m``).
+    steps : int
+        Number of equal steps (each may be cut adaptively).
+    settings : SolverSettings, optional
+    progress : callable, optional
+        Called with the index of each completed step.
+
+    Returns
+    -------
+    CompressionResult
+    """
+    if not (np.isfinite(to) and 0 < to < design.membrane.length):
+        raise ValueError(
+            f"end shortening `to` = {to!r} must be a positive number below the membrane "
+            f"length {design.membrane.length:g}"
+        )
+    if int(steps) < 1:
+        raise ValueError(f"`steps` = {steps!r} must be at least 1")
+    settings = settings or SolverSettings()
+    model = build_model(design)
+    targets = np.linspace(0.0, to, int(steps) + 1)
+    path = follow_path(compression_problem(model), model.q_ref, targets, settings, progress)
+    return _result(design, model, path, to, steps, settings)
