@@ -58,5 +58,25 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path, quiet:
         _fail(f"compression stopped early: {result.message} (the states reached are saved)", 1)
 
 
+@main.command("reproduce")
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
+              default=Path("results"), show_default=True, help="directory for figures and report")
+@click.option("--only", multiple=True, help="run only this study (repeatable), e.g. fig2b")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def reproduce_command(out: Path, only: tuple[str, ...], quiet: bool) -> None:
+    """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
+    from .paper.reproduce import STUDIES, reproduce
+
+    unknown = sorted(set(only) - set(STUDIES))
+    if unknown:
+        _fail(f"unknown study {', '.join(unknown)}; choose from {', '.join(STUDIES)}")
+    total = len(only) if only else len(STUDIES)
+    with tqdm(total=total, desc="paper studies", unit="study", disable=quiet) as bar:
+        findings = reproduce(out, list(only) or None,
+                             progress=lambda name: (bar.set_postfix_str(name), bar.update(1)))
+    agreed = sum(f.agreed for f in findings)
+    click.echo(f"{agreed}/{len(findings)} findings agree with the paper; report: {out / 'report.md'}")
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

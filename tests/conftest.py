@@ -1,0 +1,26 @@
+"""Shared test configuration: floating-point errors raise, designs of the paper as fixtures."""
+
+import numpy as np
+import pytest
+
+import scaledskin
+
+np.seterr(all="raise")
+
+PAPER_STRIP = {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}
+
+
+@pytest.fixture
+def paper_strip():
+    """The bare polyurethane strip of the paper (mm, N, MPa)."""
+    return scaledskin.design_from_dict({"membrane": dict(PAPER_STRIP)})
+
+
+@pytest.fixture
+def paper_experiment():
+    """Six scales t = 2.5, d = 0.5 mm (L = 7.75 mm) on the top face of the strip."""
+    return scaledskin.design_from_dict({
+        "membrane": dict(PAPER_STRIP),
+        "scales": [{"face": "top", "count": 6, "thickness": 2.5, "gap": 0.5,
+                    "contact_modulus": 3000.0}],
+    })
