@@ -45,7 +45,7 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path, quiet:
             result = compress(design, to=to, steps=steps,
                               progress=lambda k: bar.update(k - bar.n))
         except ValueError as exc:
-            _fail(str(exc))
+            _fail(f"--to/--steps: {exc}")
     result.save(out)
     f_cr = result.critical_force
     click.echo(

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     ValidationError,
@@ -40,8 +41,15 @@ class DesignError(ValueError):
     """A design that cannot be simulated; the message names the key, the value and the fix."""
 
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+def _plain_number(value: Any) -> Any:
+    """numpy scalars as Python numbers, so designs built in code validate like TOML ones."""
+    return value.item() if hasattr(value, "item") and hasattr(value, "dtype") else value
+
+
+_Number = BeforeValidator(_plain_number)
+# strict: a string or a boolean is not silently read as a number
+PositiveFloat = Annotated[float, _Number, Field(gt=0, allow_inf_nan=False, strict=True)]
+FiniteFloat = Annotated[float, _Number, Field(allow_inf_nan=False, strict=True)]
 
 
 class _Frozen(BaseModel):
@@ -89,8 +97,8 @@ class ScaleGroup(_Frozen):
     face: Literal["top", "bottom", "both"]
     thickness: PositiveFloat
     contact_modulus: PositiveFloat
-    count: Annotated[int, Field(ge=1, strict=True)] | None = None
-    gap: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    count: Annotated[int, _Number, Field(ge=1, strict=True)] | None = None
+    gap: Annotated[float, _Number, Field(ge=0, allow_inf_nan=False, strict=True)] | None = None
     positions: tuple[FiniteFloat, ...] | None = None
     length: PositiveFloat | None = None
 
@@ -148,7 +156,7 @@ class Mesh(_Frozen):
     beam elements; ``max_element_length`` defaults to ``L_m / 40``, so a bare strip gets 40.
     """
 
-    elements_per_segment: Annotated[int, Field(ge=1, le=10_000, strict=True)] = 8
+    elements_per_segment: Annotated[int, _Number, Field(ge=1, le=10_000, strict=True)] = 8
     max_element_length: PositiveFloat | None = None
 
 
@@ -160,8 +168,9 @@ class Contact(_Frozen):
     """
 
     c1: PositiveFloat = 1.1
-    c2: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.23
-    regularization: Annotated[float, Field(gt=0, lt=0.1, allow_inf_nan=False)] = 1e-4
+    c2: Annotated[float, _Number, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] = 0.23
+    regularization: Annotated[float, _Number, Field(gt=0, lt=0.1, allow_inf_nan=False,
+                                                 strict=True)] = 1e-4
 
 
 class Design(_Frozen):
@@ -208,6 +217,9 @@ _FIXES = {
     "int_type": "give a whole number",
     "float_type": "give a number",
     "float_parsing": "give a number",
+    "tuple_type": "use an array; for scale groups write [[scales]] (an array of tables)",
+    "model_type": "use a table ([name] in TOML)",
+    "string_type": "give a text string",
 }
 
 
@@ -220,6 +232,8 @@ def _format_error(error: dict[str, Any]) -> str:
         message = str(error["msg"]).removeprefix("Value error, ")
         return f"`{location}`: {message}" if error["loc"] else message
     value = error.get("input")
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"`{location}` = {value!r}: not a finite number; give a finite number"
     fix = _FIXES.get(kind, "fix the value")
     if kind == "extra_forbidden":
         return f"unknown key `{location}` (value {value!r}); {fix}"

@@ -78,26 +78,45 @@ def free_segments(length: float, regions: tuple[BondedRegion, ...]) -> tuple[tup
     return tuple((edges[2 * i], edges[2 * i + 1]) for i in range(len(edges) // 2))
 
 
-def _check_face(scales: list[ScalePlacement], length: float, min_free: float) -> None:
-    for number, scale in enumerate(scales, start=1):
-        where = f"{scale.face} scale {number} (group {scale.group + 1})"
-        if scale.length <= 0:
+def _check_groups(design: Design, min_free: float) -> None:
+    """Uniform layouts: scales of positive length and gaps the mesh can resolve."""
+    length = design.membrane.length
+    for i, group in enumerate(design.scales):
+        if group.positions is not None:
+            continue
+        scale_length = (length - (group.count + 1) * group.gap) / group.count
+        if scale_length <= 0:
             raise ValueError(
-                f"{where} has length {scale.length:.6g}: the scales do not fit on the membrane; "
-                "reduce `count` or `gap`"
+                f"`scales.{i}`: count = {group.count} with gap = {group.gap:g} leaves each scale "
+                f"(L_m - (count + 1) gap) / count = {scale_length:.6g} long; reduce `count` or "
+                "`gap`"
             )
+        if group.gap < min_free:
+            raise ValueError(
+                f"`scales.{i}.gap` = {group.gap:g} is below the {min_free:.3g} the mesh can "
+                f"resolve (1e-4 L_m); increase `gap` to at least {min_free:.3g}"
+            )
+
+
+def _where(scale: ScalePlacement) -> str:
+    return f"`scales.{scale.group}` ({scale.face} scale at x = {scale.x0:.6g})"
+
+
+def _check_face(scales: list[ScalePlacement], length: float, min_free: float) -> None:
+    for scale in scales:
         if scale.x0 < min_free or scale.x1 > length - min_free:
             raise ValueError(
-                f"{where} spans x = {scale.x0:.6g} to {scale.x1:.6g} but the free membrane "
-                f"runs from 0 to {length:.6g} and needs a gap of at least {min_free:.3g} at each "
-                "clamp; move it inward or shorten it"
+                f"{_where(scale)} spans x = {scale.x0:.6g} to {scale.x1:.6g} but the free "
+                f"membrane runs from 0 to {length:.6g} and needs a gap of at least "
+                f"{min_free:.3g} at each clamp; move `positions` inward or shorten `length`"
             )
-    for number, (left, right) in enumerate(zip(scales, scales[1:], strict=False), start=1):
+    for left, right in zip(scales, scales[1:], strict=False):
         if right.x0 < left.x1 + min_free:
             raise ValueError(
-                f"scales overlap on the {left.face} face: scale {number} ends at "
-                f"x = {left.x1:.6g} but scale {number + 1} starts at x = {right.x0:.6g} "
-                f"(gaps below {min_free:.3g} cannot be meshed); reduce count, length or gap"
+                f"scales overlap on the {left.face} face: {_where(left)} ends at "
+                f"x = {left.x1:.6g} but {_where(right)} starts at x = {right.x0:.6g} "
+                f"(gaps below {min_free:.3g} cannot be meshed); move `positions` apart or "
+                "shorten `length`"
             )
 
 
@@ -105,13 +124,14 @@ def check_layout(design: Design) -> None:
     """Raise ``ValueError`` (a clear message) if the scales do not fit or cannot be meshed."""
     length = design.membrane.length
     min_free = MIN_FREE_FRACTION * length
+    _check_groups(design, min_free)
     scales = placements(design)
     for face in ("top", "bottom"):
         _check_face([s for s in scales if s.face == face], length, min_free)
     for a, b in free_segments(length, bonded_regions(scales)):
         if b - a < min_free:
             raise ValueError(
-                f"the free membrane between x = {a:.6g} and {b:.6g} is shorter than the "
-                f"{min_free:.3g} the mesh can resolve (scales on opposite faces almost meet); "
+                f"the free membrane between x = {a:.10g} and {b:.10g} ({b - a:.3g} long) is "
+                f"shorter than the {min_free:.3g} the mesh can resolve (scales on opposite faces almost meet); "
                 "align them or widen the gap"
             )

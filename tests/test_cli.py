@@ -1,0 +1,214 @@
+"""The ``scaledskin`` command line: ``scaledskin compress DESIGN.toml --to D --steps N --out DIR``.
+
+Most runs go through click's CliRunner (in process, fast); one goes through a subprocess to
+prove ``python -m scaledskin.cli`` works as an entry point. The design is the paper's bare
+strip (examples/paper_strip.toml), compressed to delta_L = 2 mm in 20 steps.
+"""
+
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+import scaledskin
+from scaledskin.cli import main
+
+pytestmark = pytest.mark.cli
+
+ROOT = Path(__file__).resolve().parents[1]
+STRIP = ROOT / "examples" / "paper_strip.toml"
+TO, STEPS = 2.0, 20
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+# clamped-clamped Euler load of the strip: 4 pi^2 E I / L^2, I = w t^3 / 12 (mm, N, MPa)
+EULER = 4 * math.pi**2 * 4.5 * (10.0 * 1.4**3 / 12) / 50.0**2
+
+
+def run(*args):
+    return CliRunner().invoke(main, [str(a) for a in args], catch_exceptions=False)
+
+
+def compress_args(design, out, to=TO, steps=STEPS, *extra):
+    return ["compress", design, "--to", to, "--steps", steps, "--out", out, "--quiet", *extra]
+
+
+@pytest.fixture(scope="module")
+def strip_run(tmp_path_factory):
+    """One CliRunner run on the bare strip, shared by the output checks."""
+    out = tmp_path_factory.mktemp("strip")
+    result = run(*compress_args(STRIP, out))
+    return result, out
+
+
+def read_csv(path):
+    with path.open(newline="", encoding="utf-8") as handle:
+        rows = list(csv.reader(handle))
+    return rows[0], [[float(v) for v in row] for row in rows[1:]]
+
+
+# --- a successful run --------------------------------------------------------------------------
+
+
+def test_compress_succeeds(strip_run):
+    result, out = strip_run
+    assert result.exit_code == 0, result.output + result.stderr
+    assert result.stdout.startswith("converged: ")
+    assert "F_cr = 0.16" in result.stdout
+    assert str(out) in result.stdout
+    assert result.stderr == ""
+
+
+def test_compression_csv(strip_run):
+    _, out = strip_run
+    header, rows = read_csv(out / "compression.csv")
+    assert {"delta_L", "F_L", "U", "y_mid", "delta_L_star", "F_L_star"} <= set(header)
+    assert len(set(header)) == len(header)
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    # one row per converged state, from delta_L = 0 to --to
+    assert len(rows) == summary["converged_states"]
+    if summary["step_cuts"] == 0:
+        assert len(rows) == STEPS + 1
+    assert all(len(row) == len(header) for row in rows)
+    col = {name: [row[i] for row in rows] for i, name in enumerate(header)}
+    assert col["delta_L"][0] == 0.0
+    assert col["F_L"][0] == pytest.approx(0.0, abs=1e-12)
+    assert col["delta_L"][-1] == pytest.approx(TO)
+    assert all(b > a for a, b in zip(col["delta_L"], col["delta_L"][1:], strict=False))
+    for d, d_star in zip(col["delta_L"], col["delta_L_star"], strict=True):
+        assert d_star == pytest.approx(d / 50.0, abs=1e-12)
+    ei = 4.5 * 10.0 * 1.4**3 / 12
+    for f, f_star in zip(col["F_L"], col["F_L_star"], strict=True):
+        assert f_star == pytest.approx(f * 50.0**2 / ei, rel=1e-9, abs=1e-9)
+    assert all(math.isfinite(v) for row in rows for v in row)
+    # past buckling the strip has bowed out
+    assert abs(col["y_mid"][-1]) > 1.0
+
+
+def test_summary_json(strip_run):
+    _, out = strip_run
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["status"] == "converged"
+    assert summary["software"]["name"] == "scaledskin"
+    assert summary["software"]["version"] == scaledskin.__version__
+    assert summary["design"]["name"] == "paper_strip"
+    assert scaledskin.design_from_dict(summary["design"]) == scaledskin.load_design(STRIP)
+    assert summary["study"]["to"] == TO and summary["study"]["steps"] == STEPS
+    assert summary["euler_load"] == pytest.approx(EULER, rel=1e-12)
+    assert EULER == pytest.approx(0.1625, abs=5e-4)
+    assert summary["F_cr"] == pytest.approx(EULER, rel=0.01)
+    assert summary["final"]["delta_L"] == pytest.approx(TO)
+
+
+@pytest.mark.parametrize("name", ["compression.png", "shapes.png"])
+def test_figures_are_png(strip_run, name):
+    _, out = strip_run
+    data = (out / name).read_bytes()
+    assert len(data) > 1000
+    assert data.startswith(PNG_MAGIC)
+
+
+def test_same_command_twice_gives_identical_csv(strip_run, tmp_path):
+    _, first = strip_run
+    result = run(*compress_args(STRIP, tmp_path / "again"))
+    assert result.exit_code == 0, result.stderr
+    assert (tmp_path / "again" / "compression.csv").read_bytes() == (
+        first / "compression.csv").read_bytes()
+
+
+def test_progress_bar_run_without_quiet(tmp_path):
+    args = ["compress", STRIP, "--to", 0.5, "--steps", 5, "--out", tmp_path / "o"]
+    result = run(*args)
+    assert result.exit_code == 0, result.stderr
+    assert (tmp_path / "o" / "compression.csv").is_file()
+
+
+def test_module_entry_point_in_a_subprocess(tmp_path):
+    out = tmp_path / "sub"
+    proc = subprocess.run(
+        [sys.executable, "-m", "scaledskin.cli",
+         *map(str, compress_args(STRIP, out, 0.5, 5))],
+        capture_output=True, text=True, timeout=120, check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("converged: ")
+    for name in ("compression.csv", "summary.json", "compression.png", "shapes.png"):
+        assert (out / name).stat().st_size > 0
+    _, rows = read_csv(out / "compression.csv")
+    assert len(rows) >= 6 and rows[0][0] == 0.0
+
+
+# --- errors ------------------------------------------------------------------------------------
+
+
+BAD_DESIGNS = {
+    "typo": ("[membrane]\nlength = 50.0\nthicknes = 1.4\nwidth = 10.0\nmodulus = 4.5\n",
+             ["unknown key `membrane.thicknes`", "`membrane.thickness` is missing"]),
+    "negative": ("[membrane]\nlength = -50.0\nthickness = 1.4\nwidth = 10.0\nmodulus = 4.5\n",
+                 ["`membrane.length` = -50.0", "positive"]),
+    "nan": ("[membrane]\nlength = 50.0\nthickness = 1.4\nwidth = 10.0\nmodulus = nan\n",
+            ["`membrane.modulus` = nan", "finite"]),
+    "not_toml": ("[membrane\nlength = 50.0\n", ["not valid TOML"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_DESIGNS))
+def test_bad_design_file(tmp_path, case):
+    text, fragments = BAD_DESIGNS[case]
+    path = tmp_path / f"{case}.toml"
+    path.write_text(text, encoding="utf-8")
+    out = tmp_path / "out"
+    result = run(*compress_args(path, out))
+    assert result.exit_code != 0
+    assert result.stderr.startswith(f"scaledskin: {path}")
+    for fragment in fragments:
+        assert fragment in result.stderr
+    assert result.stdout == ""
+    assert not out.exists()
+
+
+def test_missing_design_file(tmp_path):
+    path = tmp_path / "missing.toml"
+    result = run(*compress_args(path, tmp_path / "out"))
+    assert result.exit_code != 0
+    assert str(path) in result.stderr
+    assert "cannot read the design file" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("to", ["-2", "0", "60", "nan", "inf"])
+def test_bad_end_shortening(tmp_path, to):
+    result = run("compress", STRIP, "--to", to, "--steps", STEPS, "--out", tmp_path / "out")
+    assert result.exit_code != 0
+    assert "end shortening `to`" in result.stderr
+    assert "must be a positive number below the membrane length 50" in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "fragment"),
+    [
+        (["--to", "abc", "--steps", "5"], "'--to'"),
+        (["--to", "2", "--steps", "0"], "'--steps'"),
+        (["--steps", "5"], "--to"),
+    ],
+)
+def test_bad_options_are_usage_errors(tmp_path, args, fragment):
+    result = run("compress", STRIP, *args, "--out", tmp_path / "out")
+    assert result.exit_code == 2
+    assert fragment in result.stderr
+
+
+def test_version():
+    result = run("--version")
+    assert result.exit_code == 0
+    assert result.stdout.strip() == f"scaledskin, version {scaledskin.__version__}"
+
+
+def test_help_lists_compress():
+    result = run("--help")
+    assert result.exit_code == 0
+    assert "compress" in result.stdout
