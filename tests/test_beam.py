@@ -43,7 +43,8 @@ def test_rigid_motion_of_a_curved_element_costs_nothing():
         c, s = np.cos(angle), np.sin(angle)
         moved = ref.copy()
         moved[0, [0, 1]] = [1.0, -2.0]
-        moved[0, [3, 4]] = [1.0 + c * ref[0, 3] - s * ref[0, 4], -2.0 + s * ref[0, 3] + c * ref[0, 4]]
+        moved[0, [3, 4]] = [1.0 + c * ref[0, 3] - s * ref[0, 4],
+                            -2.0 + s * ref[0, 3] + c * ref[0, 4]]
         moved[0, [2, 5]] = angle
         u, g, _ = beam_energy_gradient_hessian(moved, l0, beta0, np.array([5.0]), np.array([1.0]))
         assert u[0] == pytest.approx(0.0, abs=1e-20)

@@ -75,7 +75,8 @@ def reproduce_command(out: Path, only: tuple[str, ...], quiet: bool) -> None:
         findings = reproduce(out, list(only) or None,
                              progress=lambda name: (bar.set_postfix_str(name), bar.update(1)))
     agreed = sum(f.agreed for f in findings)
-    click.echo(f"{agreed}/{len(findings)} findings agree with the paper; report: {out / 'report.md'}")
+    click.echo(f"{agreed}/{len(findings)} findings agree with the paper; "
+               f"report: {out / 'report.md'}")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -161,8 +161,7 @@ def build_model(design: Design) -> Model:
         s_nodes = _segment_nodes(a, b, design)
         xs, ys, _ = arc_points(s_nodes, length, curvature)
         ends = [(bodies[-1], None)]
-        for i in range(1, len(s_nodes) - 1):
-            ends.append((None, numbering.take()))
+        ends.extend((None, numbering.take()) for _ in range(len(s_nodes) - 2))
         if k < len(regions):
             region = regions[k]
             nxt = _make_body(numbering, design, region.x0, region.x1,

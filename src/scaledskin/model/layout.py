@@ -72,7 +72,8 @@ def bonded_regions(scales: tuple[ScalePlacement, ...]) -> tuple[BondedRegion, ..
     return tuple(BondedRegion(a, b, tuple(idx)) for a, b, idx in regions)
 
 
-def free_segments(length: float, regions: tuple[BondedRegion, ...]) -> tuple[tuple[float, float], ...]:
+def free_segments(length: float,
+                  regions: tuple[BondedRegion, ...]) -> tuple[tuple[float, float], ...]:
     """The free membrane intervals between the clamps and the bonded regions."""
     edges = [0.0] + [v for r in regions for v in (r.x0, r.x1)] + [length]
     return tuple((edges[2 * i], edges[2 * i + 1]) for i in range(len(edges) // 2))
@@ -132,6 +133,7 @@ def check_layout(design: Design) -> None:
         if b - a < min_free:
             raise ValueError(
                 f"the free membrane between x = {a:.10g} and {b:.10g} ({b - a:.3g} long) is "
-                f"shorter than the {min_free:.3g} the mesh can resolve (scales on opposite faces almost meet); "
+                f"shorter than the {min_free:.3g} the mesh can resolve (scales on opposite "
+                "faces almost meet); "
                 "align them or widen the gap"
             )
