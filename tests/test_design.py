@@ -392,7 +392,7 @@ def test_defaults():
     assert d.element_length_limit == pytest.approx(50.0 / 40)
     assert d.contact == Contact()
     assert (d.contact.c1, d.contact.c2) == (1.1, 0.23)
-    assert d.contact.regularization == 1e-4
+    assert d.contact.regularization == 1e-2
     assert isinstance(d, Design) and isinstance(d.membrane, Membrane)
 
 

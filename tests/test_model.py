@@ -48,7 +48,9 @@ def test_rigid_motions_of_the_whole_strip_cost_nothing(paper_experiment, angle):
     q = _moved_rigidly(model, angle, np.array([3.0, -7.0]))
     ev = evaluate(model, q)
     assert ev.energy == pytest.approx(0.0, abs=1e-18)
-    np.testing.assert_allclose(ev.gradient, 0.0, atol=1e-10)
+    # round-off of 0.06 mm elements (EA/l0 ~ 1e3 N/mm) at 50 mm coordinates is ~1e-9 N;
+    # a missing rigid-map term would leave forces of order EA * angle ~ 10 N
+    np.testing.assert_allclose(ev.gradient, 0.0, atol=1e-7)
 
 
 def test_mesh_has_a_node_at_mid_length_and_respects_the_element_limit(paper_strip):

@@ -164,13 +164,15 @@ class Contact(_Frozen):
     """Scale-to-scale contact law ``F_ct = c1 L w E_ct (delta_p / L)^c2``.
 
     Below ``delta_p = regularization * L`` the force is replaced by a quadratic that matches
-    the force and its slope there (finite stiffness at first touch).
+    the force and its slope there (finite stiffness at first touch). With the paper's
+    stiff scales every contact works in that zone as a stiff penalty; results do not depend
+    on the value (tested at 1e-2 and 1e-4).
     """
 
     c1: PositiveFloat = 1.1
     c2: Annotated[float, _Number, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] = 0.23
     regularization: Annotated[float, _Number, Field(gt=0, lt=0.1, allow_inf_nan=False,
-                                                 strict=True)] = 1e-4
+                                                 strict=True)] = 1e-2
 
 
 class Design(_Frozen):

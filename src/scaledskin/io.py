@@ -70,6 +70,7 @@ def compression_columns(result: CompressionResult) -> dict[str, np.ndarray]:
         "y_mid": result.mid_deflection,
         "n_contacts": result.n_contacts,
         "stable": result.stable,
+        "iterations": result.iterations,
     }
 
 

@@ -55,16 +55,19 @@ def membrane_energy(model: Model, q: np.ndarray) -> float:
 def _membrane_terms(model: Model, q: np.ndarray, with_hessian: bool):
     qe, ox, oy = _element_dofs(model, q)
     u_e, g_e, h_e = beam_energy_gradient_hessian(qe, model.l0, model.beta0, model.ea, model.ei)
-    # J = d(node coords)/d(DOFs): identity plus the rotation column of the rigid map
-    jac = np.broadcast_to(np.eye(6), h_e.shape).copy()
-    jac[:, 0, 2], jac[:, 1, 2] = -oy[:, 0], ox[:, 0]
-    jac[:, 3, 5], jac[:, 4, 5] = -oy[:, 1], ox[:, 1]
-    g_q = np.einsum("eij,ei->ej", jac, g_e)
+    # J = d(node coords)/d(DOFs) is the identity but for the rotation columns 2 and 5:
+    # J[:, r] = e_r - o_y e_x + o_x e_y (the rigid map), so J^T v touches only entries r
+    g_q = g_e.copy()
+    for r, (ax, ay), k in ((2, (0, 1), 0), (5, (3, 4), 1)):
+        g_q[:, r] += -oy[:, k] * g_e[:, ax] + ox[:, k] * g_e[:, ay]
     n = model.n_dof
     gradient = np.bincount(model.element_dofs.ravel(), g_q.ravel(), minlength=n)
     if not with_hessian:
         return float(u_e.sum()), gradient, None
-    h_q = np.einsum("eki,ekl,elj->eij", jac, h_e, jac)
+    h_q = h_e
+    for r, (ax, ay), k in ((2, (0, 1), 0), (5, (3, 4), 1)):
+        h_q[:, :, r] += -oy[:, k, None] * h_q[:, :, ax] + ox[:, k, None] * h_q[:, :, ay]
+        h_q[:, r, :] += -oy[:, k, None] * h_q[:, ax, :] + ox[:, k, None] * h_q[:, ay, :]
     h_q[:, 2, 2] -= g_e[:, 0] * ox[:, 0] + g_e[:, 1] * oy[:, 0]
     h_q[:, 5, 5] -= g_e[:, 3] * ox[:, 1] + g_e[:, 4] * oy[:, 1]
     hessian = np.bincount(model.hessian_index, h_q.ravel(), minlength=n * n).reshape(n, n)

@@ -24,7 +24,9 @@ class SolverSettings:
     Parameters
     ----------
     residual_tolerance : float
-        Max scaled residual ``|g_i| s_i / (E I / L_m)``, dimensionless.
+        Max scaled residual ``|g_i| s_i / W``, dimensionless, on the free DOFs; ``W`` is the
+        load level, ``E I / L_m`` plus the largest scaled reaction ``|g_j| s_j`` on the
+        prescribed DOFs (so stiff designs under large loads are judged relative to them).
     increment_tolerance : float
         Max scaled Newton increment ``|dq_i| / s_i``, dimensionless.
     max_iterations : int
@@ -32,28 +34,34 @@ class SolverSettings:
     max_cuts : int
         Successive halvings of a step before the path gives up (status ``diverged``).
     stability_check : bool
-        Check positive definiteness of the tangent at every converged step and leave an
-        unstable branch along the lowest eigenvector.
+        Follow stable equilibria: Newton steps descend the energy (a shifted tangent where
+        it is not positive definite), every converged state is checked for positive
+        definiteness, and an unstable one is left along the lowest eigenvector. ``False``
+        gives plain Newton on the residual, which converges to any equilibrium.
     """
 
     residual_tolerance: float = 1e-8
     increment_tolerance: float = 1e-8
     max_iterations: int = 25
     max_cuts: int = 10
-    line_search_steps: int = 8
+    line_search_steps: int = 20
     stability_check: bool = True
-    max_branch_switches: int = 4
 
 
 @dataclass(frozen=True)
 class NewtonResult:
-    """Outcome of one Newton solve; ``evaluation`` is the objective at ``q``."""
+    """Outcome of one Newton solve; ``evaluation`` is the objective at ``q``.
+
+    ``started_unstable``: the tangent at the start (the predictor) was not positive
+    definite, i.e. the continued branch had lost stability within the step.
+    """
 
     q: np.ndarray
     evaluation: object
     converged: bool
     iterations: int
     residual: float
+    started_unstable: bool = False
 
 
 def factorize(matrix: np.ndarray):
@@ -64,14 +72,47 @@ def factorize(matrix: np.ndarray):
         return None
 
 
-def _direction(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
+def _direction(matrix: np.ndarray, rhs: np.ndarray, scale: np.ndarray,
+               descend: bool) -> tuple[np.ndarray | None, bool, bool]:
+    """Newton direction, whether it descends the energy, whether the tangent is definite.
+
+    With ``descend`` and a tangent that is not positive definite (an iterate deep in a
+    stiff contact, or past a bifurcation), the tangent is shifted, in scaled variables,
+    just enough to be positive definite: the step then still lowers the energy.
+    """
     factor = factorize(matrix)
     if factor is not None:
-        return scipy.linalg.cho_solve(factor, rhs, check_finite=False)
+        return scipy.linalg.cho_solve(factor, rhs, check_finite=False), True, True
+    if descend:
+        scaled = matrix * scale[:, None] * scale[None, :]
+        lowest = scipy.linalg.eigh(scaled, eigvals_only=True, subset_by_index=[0, 0])[0]
+        shift = 1.5 * abs(lowest) + 1e-12 * np.abs(scaled).max()
+        factor = factorize(scaled + shift * np.eye(len(rhs)))
+        if factor is not None:
+            step = scale * scipy.linalg.cho_solve(factor, rhs * scale, check_finite=False)
+            return step, True, False
     try:
-        return scipy.linalg.solve(matrix, rhs, assume_a="sym", check_finite=False)
+        return scipy.linalg.solve(matrix, rhs, assume_a="sym", check_finite=False), False, False
     except (np.linalg.LinAlgError, ValueError):
-        return None
+        return None, False, False
+
+
+def load_level(gradient: np.ndarray, free: np.ndarray, scale: np.ndarray,
+               energy_scale: float) -> float:
+    """``W``: the energy scale plus the largest scaled reaction on the prescribed DOFs."""
+    reactions = np.abs(gradient * scale)
+    reactions[free] = 0.0
+    return energy_scale + float(reactions.max())
+
+
+def residual_floor(h_ff: np.ndarray, q_free: np.ndarray, s_free: np.ndarray,
+                   level: float) -> np.ndarray:
+    """Scaled residual that round-off alone produces: a DOF of stiffness ``H_ii`` at
+    coordinate ``q_i`` cannot be placed closer than ``eps (|q_i| + s_i)``, which leaves a
+    force ``H_ii eps (|q_i| + s_i)``; times 10 for safety. Matters only for the stiff
+    contact penalty, whose forces come out of coordinate differences near round-off."""
+    stiffness = np.abs(np.diagonal(h_ff))
+    return 10.0 * np.finfo(float).eps * stiffness * (np.abs(q_free) + s_free) * s_free / level
 
 
 def newton(evaluate: Callable, q0: np.ndarray, free: np.ndarray, scale: np.ndarray,
@@ -95,39 +136,63 @@ def newton(evaluate: Callable, q0: np.ndarray, free: np.ndarray, scale: np.ndarr
     s_free = scale[free]
     ev = evaluate(q, True)
     residual = np.inf
+    started_unstable = False
     with np.errstate(all="ignore"):
         for iteration in range(settings.max_iterations + 1):
             r = ev.gradient[free]
-            residual = float(np.max(np.abs(r * s_free)) / energy_scale)
+            level = load_level(ev.gradient, free, scale, energy_scale)
+            residual = float(np.max(np.abs(r * s_free)) / level)
             if not np.isfinite(residual) or iteration == settings.max_iterations:
                 break
             if iteration == 0 and residual <= 1e-3 * settings.residual_tolerance:
                 return NewtonResult(q, ev, True, 0, residual)
-            dq = _direction(ev.hessian[np.ix_(free, free)], -r)
+            h_ff = ev.hessian[np.ix_(free, free)]
+            dq, definite, positive = _direction(h_ff, -r, s_free, settings.stability_check)
+            started_unstable = started_unstable or (iteration == 0 and not positive)
             if dq is None or not np.all(np.isfinite(dq)):
                 break
             q, ev, step = _line_search(evaluate, q, ev, free, dq, s_free, residual,
-                                       energy_scale, settings)
+                                       level, definite, settings)
             increment = float(np.max(np.abs(step * dq / s_free)))
-            new_residual = float(np.max(np.abs(ev.gradient[free] * s_free)) / energy_scale)
-            if (new_residual <= settings.residual_tolerance
-                    and increment <= settings.increment_tolerance):
-                return NewtonResult(q, ev, True, iteration + 1, new_residual)
-    return NewtonResult(q, ev, False, settings.max_iterations, residual)
+            level = load_level(ev.gradient, free, scale, energy_scale)
+            scaled = np.abs(ev.gradient[free] * s_free) / level
+            allowed = np.maximum(settings.residual_tolerance,
+                                 residual_floor(h_ff, q[free], s_free, level))
+            if np.all(scaled <= allowed) and increment <= settings.increment_tolerance:
+                return NewtonResult(q, ev, True, iteration + 1, float(scaled.max()),
+                                    started_unstable)
+    return NewtonResult(q, ev, False, settings.max_iterations, residual, started_unstable)
 
 
-def _line_search(evaluate, q, ev, free, dq, s_free, residual, energy_scale, settings):
-    """Backtrack on the scaled residual norm; accept the full step when it helps."""
+def _acceptable(ev, trial_ev, trial_res, residual, step, slope, descent):
+    if not (np.isfinite(trial_res) and np.isfinite(trial_ev.energy)):
+        return False
+    if not descent:
+        return trial_res <= (1.0 - 1e-4 * step) * residual
+    if trial_ev.energy <= ev.energy + 1e-4 * step * slope:
+        return True
+    # at round-off level the energy cannot show the progress: let the residual judge
+    noise = 1e-12 * (abs(ev.energy) + abs(trial_ev.energy)) + 1e-300
+    return trial_ev.energy - ev.energy <= noise and trial_res < residual
+
+
+def _line_search(evaluate, q, ev, free, dq, s_free, residual, level, definite, settings):
+    """Backtrack the Newton step. With a positive definite tangent the step descends the
+    energy and must decrease it (Armijo): a step that jumps deep into a stiff contact is
+    cut back to the touching state instead of oscillating. Otherwise (unstable states of
+    a constrained path) the scaled residual norm is the merit."""
     best = None
     step = 1.0
+    slope = float(ev.gradient[free] @ dq)
+    descent = definite and slope < 0.0
     for _ in range(settings.line_search_steps):
         trial = q.copy()
         trial[free] += step * dq
         trial_ev = evaluate(trial, True)
-        trial_res = float(np.max(np.abs(trial_ev.gradient[free] * s_free)) / energy_scale)
+        trial_res = float(np.max(np.abs(trial_ev.gradient[free] * s_free)) / level)
         if np.isfinite(trial_res) and (best is None or trial_res < best[2]):
             best = (trial, trial_ev, trial_res, step)
-        if np.isfinite(trial_res) and trial_res <= (1.0 - 1e-4 * step) * residual:
+        if _acceptable(ev, trial_ev, trial_res, residual, step, slope, descent):
             return trial, trial_ev, step
         step *= 0.5
     if best is None:

@@ -5,9 +5,10 @@ end shortening, a probe displacement, ...) that the caller imposes through
 ``prescribe(q, t)``. Each step starts from a secant predictor; a step that does not converge
 is halved and retried from the last converged state, and the step grows back after easy
 steps. At every converged state the tangent on the free DOFs is factorised: if it is not
-positive definite the state is unstable, and the follower moves along the lowest
-eigenvector (the side chosen by ``bias``) to the energy minimum on that line, re-converges,
-and records a bifurcation. Failure is a status with every converged state kept.
+positive definite the state is unstable, and the follower descends the energy from there
+(:func:`.minimize.descend`, leaving along the lowest eigenvector on the side chosen by
+``bias``) to a stable equilibrium, and records a bifurcation. Failure is a status with
+every converged state kept.
 """
 
 from __future__ import annotations
@@ -16,8 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg
-
+from .minimize import descend
 from .newton import NewtonResult, SolverSettings, factorize, newton
 
 __all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
@@ -74,41 +74,11 @@ def _is_stable(problem: Problem, result: NewtonResult) -> bool:
     return factorize(result.evaluation.hessian[np.ix_(free, free)]) is not None
 
 
-def _lowest_mode(problem: Problem, result: NewtonResult) -> np.ndarray:
-    free = problem.free
-    h_ff = result.evaluation.hessian[np.ix_(free, free)]
-    _, vectors = scipy.linalg.eigh(h_ff, subset_by_index=[0, 0])
-    mode = vectors[:, 0] / np.max(np.abs(vectors[:, 0] / problem.scale[free]))
-    if problem.bias is not None and np.dot(mode, problem.bias(result.q)[free]) < 0.0:
-        mode = -mode
-    return mode
-
-
-def _descend_along(problem: Problem, q: np.ndarray, mode: np.ndarray) -> np.ndarray:
-    """The lowest-energy point on ``q + a mode`` over a geometric ladder of amplitudes."""
-    best_q, best_u = q, problem.evaluate(q, False).energy
-    amplitude = 1e-5
-    while amplitude < 2.0:
-        trial = q.copy()
-        trial[problem.free] += amplitude * mode
-        u = problem.evaluate(trial, False).energy
-        if not np.isfinite(u) or u > best_u:
-            break
-        best_q, best_u = trial, u
-        amplitude *= 1.5
-    return best_q
-
-
-def _leave_unstable(problem, result, t, settings):
-    """Branch switch: move off an unstable equilibrium to a stable one at the same ``t``."""
-    for _ in range(settings.max_branch_switches):
-        mode = _lowest_mode(problem, result)
-        moved = _solve(problem, _descend_along(problem, result.q, mode), t, settings)
-        if not moved.converged:
-            return result, False
-        result = moved
-        if _is_stable(problem, result):
-            return result, True
+def _leave_unstable(problem, result, settings):
+    """Branch switch: descend from an unstable equilibrium to a stable one at the same t."""
+    moved = descend(problem, result.q, settings)
+    if moved.converged:
+        return moved, True
     return result, False
 
 
@@ -140,8 +110,10 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
                 continue
             stable = _is_stable(problem, result) if settings.stability_check else True
             velocity = (result.q - points[-1].q) / h
+            if result.started_unstable and stable and settings.stability_check:
+                bifurcations.append(float(t))  # the descent already left the lost branch
             if not stable:
-                result, stable = _leave_unstable(problem, result, t, settings)
+                result, stable = _leave_unstable(problem, result, settings)
                 bifurcations.append(float(t))
                 velocity = np.zeros_like(velocity)  # the secant across a switch overshoots
             points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,

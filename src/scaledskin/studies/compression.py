@@ -78,6 +78,8 @@ class CompressionResult:
     end_shortening, force : arrays, length and force (compressive reaction positive)
     energy, membrane_energy, contact_energy : arrays, force length
     mid_deflection : array, transverse displacement of the mid-point, length
+    n_contacts, stable, iterations : arrays, contacts, tangent positive definite, Newton
+        iterations of each state
     states : tuple of (n_dof,) arrays, the DOFs of each state
     status : ``"converged"`` or ``"diverged"`` (with ``message``)
     """
@@ -92,6 +94,7 @@ class CompressionResult:
     mid_deflection: np.ndarray
     n_contacts: np.ndarray
     stable: np.ndarray
+    iterations: np.ndarray
     states: tuple = field(repr=False)
     contacts: tuple = field(repr=False)
     status: str = "converged"
@@ -140,6 +143,7 @@ def _result(design, model, path: PathResult, to, steps, settings) -> Compression
         mid_deflection=np.array([model.midpoint.position(p.q)[1] - mid0 for p in pts]),
         n_contacts=np.array([len(e.contacts) for e in ev], dtype=int),
         stable=np.array([p.stable for p in pts], dtype=bool),
+        iterations=np.array([p.iterations for p in pts], dtype=int),
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
         status=path.status, message=path.message, cuts=path.cuts,
         bifurcations=path.bifurcations, requested_to=float(to), requested_steps=int(steps),

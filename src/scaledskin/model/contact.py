@@ -1,0 +1,543 @@
+"""Scale-to-scale contact: detection, the paper's contact law, and its exact derivatives.
+
+Contract
+--------
+A rigid body has 3 DOF ``q = (X, Y, Theta)``: the current position of its reference point
+(length) and its rotation from the reference configuration (rad). It carries one or more
+convex polygons (scales), given in the reference configuration as ``(n_v, 2)`` vertex
+arrays relative to the body's reference point, counter-clockwise, without repeated
+vertices (a zero-length edge has no normal). The current vertex is
+``(X, Y) + R(Theta) @ v0`` (:func:`polygons_at`). Only polygons on different bodies touch.
+
+Detection (SPEC section 2; paper: "Sutherland-Hodgman polygon clipping")
+    Broad phase: axis-aligned bounding boxes (:func:`bounding_boxes_overlap`). Narrow phase:
+    a vertex of one polygon *strictly* inside the other is a *penetrating vertex*. Its
+    *penetrated edge* is the edge of the other polygon whose supporting line is nearest
+    (smallest inward distance; ties go to the lowest edge index), and the penetration
+    ``delta_p`` is that distance. For an interior point of a convex polygon the nearest
+    supporting line is also the nearest boundary point, so the foot of the perpendicular
+    lies on the edge itself: the line of action is "perpendicular to the edge and through
+    the tip", as in the paper's figure 3(b). One penetrating vertex in a polygon pair is a
+    ``"sharp"`` contact, two (a four-sided overlap) a ``"flat"`` contact, treated as two
+    sharp ones; three or more is reported as ``"deep"`` (the scales have passed through
+    each other, still treated vertex by vertex). :func:`classify_overlap` clips the two
+    polygons (:func:`clip_polygon`) to decide whether they overlap at all and cross-checks
+    the kind; an overlap without any penetrating vertex (``"crossing"``) produces no force.
+
+Law (paper eq. 2), per penetrating vertex, ``L`` the length of the *penetrated* scale
+    ``F = C1 L w E_ct (delta_p / L)**C2`` for ``delta_p >= delta_r = regularization * L``;
+    below it ``F = F_r / delta_r * ((2 - C2) delta - (1 - C2) delta**2 / delta_r)``, which
+    matches ``F`` and ``dF/d delta`` at ``delta_r`` (so the energy ``U = int_0^delta F`` is
+    C2-continuous), is positive, and has the finite stiffness ``(2 - C2) F_r / delta_r`` at
+    first touch instead of the power law's infinite one.
+
+Choosing the regularisation (default :data:`REGULARIZATION` = 1e-2)
+    With the paper's printed scales (L = 7.75 mm, w = 10 mm, E_ct = 3 GPa) the pure power
+    law gives delta_p ~ 1e-23 mm at 1 N: a rigid contact. Every contact of the paper's
+    designs therefore works inside the quadratic zone, as a penalty of stiffness
+    ``k0 = (2 - C2) C1 w E_ct regularization**(C2 - 1)``: 2.0e6 N/mm at 1e-2 (7.0e7 N/mm
+    at 1e-4). Penetrations stay ~5e-7 mm per N, far below any gap, so results do not
+    depend on the value (the tests compare 1e-2 with 1e-4), while a softer penalty keeps
+    Newton's steps across contact onsets large and its residuals above round-off (at 1e-4
+    the penetrations of 1e-13 mm are at the round-off of the coordinates).
+
+Caveats
+    The energy depends on the penetration only, and ``delta_p`` (a minimum over edges) is
+    continuous when the nearest edge changes, but the force then jumps in direction (from
+    one edge normal to the next): the gradient is discontinuous on the medial axis of the
+    penetrated polygon. This matters only for corner-on-corner contacts, or once a vertex
+    has gone deeper than its distance to another edge (then, too, a vertex past the middle
+    of a scale is pushed out through the far side). The Hessian is exact for a fixed
+    topology; it is not necessarily positive semi-definite (the ``F hess(delta)`` term).
+
+Pair energy
+    :func:`pair_energy_gradient_hessian` sums the law over every penetrating vertex, both
+    directions, and returns the gradient and the exact Hessian on the six DOFs
+    ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)``, with vertex and edge identities held fixed
+    (within one contact topology the energy is smooth).
+
+Units: any consistent set (the project uses mm, N, MPa); angles in rad.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+C1 = 1.1
+"""Contact-law prefactor fitted in the paper (dimensionless)."""
+C2 = 0.23
+"""Contact-law exponent fitted in the paper (dimensionless)."""
+REGULARIZATION = 1e-2
+"""Default ``delta_r / L`` below which the power law is replaced by a quadratic."""
+
+_PERM = np.array([3, 4, 5, 0, 1, 2])  # swaps the DOFs of the two bodies
+
+
+class ContactRecord(NamedTuple):
+    """One penetrating vertex.
+
+    Attributes
+    ----------
+    into : str          ``"ab"``: a vertex of polygon a inside polygon b; ``"ba"``: reverse
+    vertex : int        index of the penetrating vertex in its polygon
+    edge : int          index of the penetrated edge (vertices ``edge``, ``edge + 1``)
+    delta : float       penetration ``delta_p > 0``, length
+    kind : str          ``"sharp"``, ``"flat"`` or ``"deep"`` (penetrating vertices of the pair)
+    point : (2,) array  current position of the penetrating vertex, length
+    normal : (2,) array unit normal of the penetrated edge, pointing into the penetrated polygon
+    poly_a, poly_b : int  indices of the two polygons in their bodies' lists
+    force : float       contact force magnitude ``F_ct``, force (nan from :func:`find_contacts`)
+
+    The body owning the vertex receives ``-force * normal`` at ``point`` (pushed out), the
+    body owning the edge ``+force * normal`` on the same line of action.
+    """
+
+    into: str
+    vertex: int
+    edge: int
+    delta: float
+    kind: str
+    point: np.ndarray
+    normal: np.ndarray
+    poly_a: int = 0
+    poly_b: int = 0
+    force: float = float("nan")
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+def rotation(theta: float) -> np.ndarray:
+    """Rotation matrix ``R(theta)``, (2, 2), for ``theta`` in rad."""
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def polygons_at(q_b: np.ndarray, polys_ref: Sequence[np.ndarray]) -> list[np.ndarray]:
+    """Current polygons of one rigid body.
+
+    Parameters
+    ----------
+    q_b : (3,) array         ``(X, Y, Theta)`` of the body, length and rad
+    polys_ref : list of (n_v, 2) arrays, reference vertices relative to the reference point
+
+    Returns
+    -------
+    list of (n_v, 2) arrays, current vertices ``X + R(Theta) v0``
+    """
+    rt = rotation(q_b[2]).T
+    x = np.asarray(q_b[:2], dtype=float)
+    return [np.asarray(p, dtype=float) @ rt + x for p in polys_ref]
+
+
+def polygon_area(poly: np.ndarray) -> float:
+    """Signed area (shoelace) of a polygon, (n, 2); positive when counter-clockwise.
+
+    Fewer than three vertices give 0.
+    """
+    poly = np.asarray(poly, dtype=float)
+    if len(poly) < 3:
+        return 0.0
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.dot(x, _next(y)) - np.dot(y, _next(x)))
+
+
+def _clip_half_plane(points: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """One Sutherland-Hodgman stage: keep the part of ``points`` where ``dist >= 0``."""
+    inside = dist >= 0.0
+    if inside.all():
+        return points
+    if not inside.any():
+        return points[:0]
+    nxt, dist1, inside1 = _next(points), _next(dist), _next(inside)
+    crosses = inside != inside1
+    s = dist / np.where(crosses, dist - dist1, 1.0)  # dist - dist1 != 0 where it crosses
+    cut = points + s[:, None] * (nxt - points)
+    # per subject edge i -> i+1: emit the cut point if it crosses, then vertex i+1 if kept
+    candidates = np.stack((cut, nxt), axis=1)
+    return candidates[np.stack((crosses, inside1), axis=1)]
+
+
+def clip_polygon(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:
+    """Intersection of two convex polygons by Sutherland-Hodgman clipping.
+
+    Parameters
+    ----------
+    subject, clip : (n, 2) arrays, convex, counter-clockwise, length
+
+    Returns
+    -------
+    (m, 2) array, the intersection polygon, counter-clockwise; (0, 2) when empty. In
+    degenerate cases (a vertex on an edge) it may repeat a vertex; its area is unaffected.
+    """
+    out = np.asarray(subject, dtype=float)
+    clip = np.asarray(clip, dtype=float)
+    for c0, t in zip(clip, _next(clip) - clip, strict=True):
+        if len(out) == 0:
+            break
+        # cross(t, p - c0) >= 0: p on the left of the clip edge, i.e. inside a CCW polygon
+        out = _clip_half_plane(out, t[0] * (out[:, 1] - c0[1]) - t[1] * (out[:, 0] - c0[0]))
+    return out
+
+
+def bounding_box(poly: np.ndarray) -> np.ndarray:
+    """Axis-aligned bounding box ``[x_min, y_min, x_max, y_max]``, (4,), of a (n, 2) polygon."""
+    poly = np.asarray(poly, dtype=float)
+    return np.concatenate((poly.min(axis=0), poly.max(axis=0)))
+
+
+def bounding_boxes_overlap(box_a: np.ndarray, box_b: np.ndarray, margin: float = 0.0):
+    """Broad phase: do axis-aligned boxes overlap (touching counts), each grown by ``margin``?
+
+    Parameters
+    ----------
+    box_a, box_b : (..., 4) arrays ``[x_min, y_min, x_max, y_max]``, broadcast together, so
+        ``bounding_boxes_overlap(boxes[:, None], boxes[None, :])`` tests all pairs
+    margin : float, length added on every side of each box (candidate lists kept over
+        several iterations need a margin larger than the motion in between)
+
+    Returns
+    -------
+    bool or (...) bool array
+    """
+    a, b = np.asarray(box_a, dtype=float), np.asarray(box_b, dtype=float)
+    gap = 2.0 * margin
+    return (
+        (a[..., 0] <= b[..., 2] + gap)
+        & (b[..., 0] <= a[..., 2] + gap)
+        & (a[..., 1] <= b[..., 3] + gap)
+        & (b[..., 1] <= a[..., 3] + gap)
+    )
+
+
+def _next(a: np.ndarray) -> np.ndarray:
+    """The array shifted by one along axis 0: row i holds row i + 1 (cyclic)."""
+    return np.concatenate((a[1:], a[:1]))
+
+
+def _inward_normals(poly: np.ndarray) -> np.ndarray:
+    """Unit inward normals of the edges ``i -> i+1`` of a CCW polygon, (n, 2)."""
+    t = _next(poly) - poly
+    return np.stack((-t[:, 1], t[:, 0]), axis=1) / np.hypot(t[:, 0], t[:, 1])[:, None]
+
+
+#: edges whose facing score is within this of the best one count as facing the vertex
+FACING_TOLERANCE = 0.25
+
+
+def _penetrations(verts: np.ndarray, poly: np.ndarray):
+    """Vertices of polygon ``verts`` strictly inside convex ``poly``, with penetrated edges.
+
+    The penetrated edge is the nearest among the edges of ``poly`` that *face* the vertex:
+    whose normal is (within :data:`FACING_TOLERANCE`) the most anti-parallel to the normals
+    of the two edges of ``verts`` meeting at the vertex. Nearest alone picks the wrong edge
+    when two corners meet (the paper's flat contact of two closing scales: each top corner
+    is nearer the other's top edge than its side, yet the sides are what press together).
+
+    Returns
+    -------
+    index : (k,) int, penetrating vertices; edge : (k,) int, penetrated edges;
+    delta : (k,) float, penetrations > 0; normal : (k, 2), unit inward edge normals
+    """
+    n = _inward_normals(poly)
+    # dist[i, j]: inward distance of vertex i from the line of edge j
+    dist = np.einsum("ijk,jk->ij", verts[:, None, :] - poly[None, :, :], n)
+    inside = np.flatnonzero(dist.min(axis=1) > 0.0)
+    if len(inside) == 0:
+        return inside, inside, np.zeros(0), np.zeros((0, 2))
+    own = _inward_normals(verts)
+    adjacent = np.stack((own[inside], np.roll(own, 1, axis=0)[inside]))  # (2, k, 2)
+    facing = np.einsum("aik,jk->aij", adjacent, n).min(axis=0)  # (k, edges); -1: facing
+    candidates = facing <= facing.min(axis=1, keepdims=True) + FACING_TOLERANCE
+    edge = np.where(candidates, dist[inside], np.inf).argmin(axis=1)
+    return inside, edge, dist[inside, edge], n[edge]
+
+
+def _kind(count: int) -> str:
+    return {0: "none", 1: "sharp", 2: "flat"}.get(count, "deep")
+
+
+class _Hits(NamedTuple):
+    """Penetrating vertices of one polygon pair, a's into b first; arrays of length k."""
+
+    into_b: np.ndarray  # (k,) bool, True where a vertex of a is inside b
+    vertex: np.ndarray  # (k,) int
+    edge: np.ndarray  # (k,) int
+    delta: np.ndarray  # (k,) float
+    point: np.ndarray  # (k, 2)
+    normal: np.ndarray  # (k, 2), inward normal of the penetrated edge
+    kind: str
+
+
+def _pair_hits(poly_a: np.ndarray, poly_b: np.ndarray) -> _Hits | None:
+    """Both directions of :func:`_penetrations`; None when nothing penetrates."""
+    ab, ba = _penetrations(poly_a, poly_b), _penetrations(poly_b, poly_a)
+    k_ab, k = len(ab[0]), len(ab[0]) + len(ba[0])
+    if k == 0:
+        return None
+    cat = [np.concatenate((x, y)) for x, y in zip(ab, ba, strict=True)]
+    point = np.concatenate((poly_a[ab[0]], poly_b[ba[0]]))
+    return _Hits(np.arange(k) < k_ab, cat[0], cat[1], cat[2], point, cat[3], _kind(k))
+
+
+def _records(hits: _Hits, poly_a: int = 0, poly_b: int = 0, forces=None) -> list[ContactRecord]:
+    forces = np.full(len(hits.delta), np.nan) if forces is None else forces
+    return [
+        ContactRecord(
+            "ab" if hits.into_b[r] else "ba",
+            int(hits.vertex[r]),
+            int(hits.edge[r]),
+            float(hits.delta[r]),
+            hits.kind,
+            hits.point[r],
+            hits.normal[r],
+            poly_a,
+            poly_b,
+            float(forces[r]),
+        )
+        for r in range(len(hits.delta))
+    ]
+
+
+def find_contacts(poly_a: np.ndarray, poly_b: np.ndarray) -> list[ContactRecord]:
+    """Narrow phase: the penetrating vertices of two current convex polygons.
+
+    Parameters
+    ----------
+    poly_a, poly_b : (n, 2) arrays, current vertices, counter-clockwise, length
+
+    Returns
+    -------
+    list of :class:`ContactRecord`, a's vertices into b first, then b's into a; empty when no
+    vertex of one is strictly inside the other
+    """
+    hits = _pair_hits(np.asarray(poly_a, dtype=float), np.asarray(poly_b, dtype=float))
+    return [] if hits is None else _records(hits)
+
+
+def classify_overlap(poly_a: np.ndarray, poly_b: np.ndarray) -> tuple[str, np.ndarray]:
+    """Kind of the overlap of two current convex polygons, from clipping.
+
+    Returns
+    -------
+    kind : str, ``"none"`` (no overlap of positive area), ``"sharp"``, ``"flat"``, ``"deep"``
+        (1, 2, >= 3 penetrating vertices) or ``"crossing"`` (overlap without any penetrating
+        vertex: no contact force is generated; the caller should treat it as a failure)
+    overlap : (m, 2) array, the intersection polygon
+    """
+    overlap = clip_polygon(poly_a, poly_b)
+    count = len(find_contacts(poly_a, poly_b))
+    if count:
+        return _kind(count), overlap
+    return ("crossing" if polygon_area(overlap) > 0.0 else "none"), overlap
+
+
+# --------------------------------------------------------------------------- contact law
+
+
+def _law(delta, length, width, contact_modulus, c1, c2, regularization):
+    """Energy, force and stiffness of the regularised law; arrays broadcast over delta."""
+    if not regularization > 0.0:
+        raise ValueError(
+            f"regularization must be > 0 (got {regularization}): the power law with "
+            f"C2 = {c2} < 1 has an infinite stiffness at first touch"
+        )
+    delta = np.asarray(delta, dtype=float)
+    length = np.asarray(length, dtype=float)
+    scale = c1 * width * contact_modulus * length  # F = scale * (delta/L)**c2
+    d_r = regularization * length
+    f_r = scale * regularization**c2
+    u_r = f_r * d_r * (4.0 - c2) / 6.0  # energy at delta_r of the quadratic branch
+    big = np.maximum(delta, d_r)  # power-law branch, evaluated only where it is valid
+    f_pow = scale * (big / length) ** c2
+    u_pow = u_r + scale * length / (c2 + 1.0) * (
+        (big / length) ** (c2 + 1.0) - regularization ** (c2 + 1.0)
+    )
+    s = np.clip(delta, 0.0, d_r)
+    a = f_r / d_r
+    f_reg = a * s * ((2.0 - c2) - (1.0 - c2) * s / d_r)
+    k_reg = np.where(delta > 0.0, a * ((2.0 - c2) - 2.0 * (1.0 - c2) * s / d_r), 0.0)
+    u_reg = a * s * s * ((2.0 - c2) / 2.0 - (1.0 - c2) * s / (3.0 * d_r))
+    power = delta >= d_r
+    return (
+        np.where(power, u_pow, u_reg),
+        np.where(power, f_pow, f_reg),
+        np.where(power, c2 * f_pow / big, k_reg),
+    )
+
+
+def contact_force(
+    delta, length, width, contact_modulus, c1=C1, c2=C2, regularization=REGULARIZATION
+):
+    """Contact force ``F_ct`` for a penetration (paper eq. 2, regularised).
+
+    Parameters
+    ----------
+    delta : array_like, penetration ``delta_p`` (length); ``<= 0`` gives 0
+    length : float or array_like, length ``L`` of the penetrated scale (length)
+    width : float, out-of-plane width ``w`` (length)
+    contact_modulus : float, ``E_ct`` (force / length**2)
+    c1, c2 : float, law constants (paper: 1.1, 0.23)
+    regularization : float, ``delta_r / L`` below which the law is quadratic (> 0)
+
+    Returns
+    -------
+    array shaped like ``delta`` (force), ``C1 L w E_ct (delta/L)**C2`` for ``delta >= delta_r``
+    """
+    return _law(delta, length, width, contact_modulus, c1, c2, regularization)[1]
+
+
+def contact_energy(
+    delta, length, width, contact_modulus, c1=C1, c2=C2, regularization=REGULARIZATION
+):
+    """Contact energy ``U_ct = int_0^delta F_ct``, (force * length); arguments as
+    :func:`contact_force`. Above ``delta_r`` it differs from the paper's
+    ``C1 w E_ct L**2 (delta/L)**(C2+1) / (C2+1)`` by a constant of order ``F_r delta_r``."""
+    return _law(delta, length, width, contact_modulus, c1, c2, regularization)[0]
+
+
+def contact_stiffness(
+    delta, length, width, contact_modulus, c1=C1, c2=C2, regularization=REGULARIZATION
+):
+    """Contact stiffness ``dF_ct / d delta`` (force / length); arguments as
+    :func:`contact_force`. Finite everywhere, ``(2 - C2) F_r / delta_r`` at first touch,
+    0 for ``delta <= 0``."""
+    return _law(delta, length, width, contact_modulus, c1, c2, regularization)[2]
+
+
+# --------------------------------------------------------------------------- pair energy
+
+
+def _penetration_derivatives(point, normal, x_v, x_e):
+    """Gradient and Hessian of ``delta = n . (p - e0)`` on (vertex body, edge body) DOFs.
+
+    Parameters
+    ----------
+    point : (k, 2), penetrating vertices; normal : (k, 2), inward unit normals of the
+    penetrated edges; x_v, x_e : (k, 2) or (2,), reference points of the vertex and the
+    edge body
+
+    Returns
+    -------
+    grad : (k, 6) and hess : (k, 6, 6), DOF order (X_v, Y_v, Th_v, X_e, Y_e, Th_e)
+    """
+    r_v, r_e = point - x_v, point - x_e
+    jn = np.stack((-normal[:, 1], normal[:, 0]), axis=1)  # d n / d Th_e
+    cross_v = r_v[:, 0] * normal[:, 1] - r_v[:, 1] * normal[:, 0]
+    cross_e = r_e[:, 0] * normal[:, 1] - r_e[:, 1] * normal[:, 0]
+    grad = np.concatenate((normal, cross_v[:, None], -normal, -cross_e[:, None]), axis=1)
+    hess = np.zeros((len(point), 6, 6))
+    nr_v = np.einsum("ij,ij->i", normal, r_v)
+    hess[:, 0:2, 5] = jn
+    hess[:, 3:5, 5] = -jn
+    hess[:, 2, 5] = nr_v
+    hess = hess + hess.transpose(0, 2, 1)
+    hess[:, 2, 2] = -nr_v
+    hess[:, 5, 5] = -np.einsum("ij,ij->i", normal, r_e)
+    return grad, hess
+
+
+def pair_energy_gradient_hessian(
+    q_a: np.ndarray,
+    q_b: np.ndarray,
+    polys_a: Sequence[np.ndarray],
+    polys_b: Sequence[np.ndarray],
+    lengths_a: Sequence[float],
+    lengths_b: Sequence[float],
+    *,
+    width: float,
+    contact_modulus: float,
+    c1: float = C1,
+    c2: float = C2,
+    regularization: float = REGULARIZATION,
+):
+    """Contact energy of two rigid bodies, its gradient and exact Hessian.
+
+    Parameters
+    ----------
+    q_a, q_b : (3,) arrays, ``(X, Y, Theta)`` of bodies a and b, length and rad
+    polys_a, polys_b : lists of (n_v, 2) arrays, reference polygons (CCW, relative to the
+        body's reference point)
+    lengths_a, lengths_b : sequences of float, scale length ``L`` of each polygon, used when
+        that polygon is the penetrated one (length)
+    width, contact_modulus, c1, c2, regularization : see :func:`contact_force`
+
+    Returns
+    -------
+    energy : float (force * length)
+    gradient : (6,) array on ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)``; its negative is the
+        contact force (force) and moment about each reference point (force * length)
+    hessian : (6, 6) symmetric array, exact for fixed vertex / edge identities
+    contacts : list of :class:`ContactRecord` with ``force`` filled in
+    """
+    q_a, q_b = np.asarray(q_a, dtype=float), np.asarray(q_b, dtype=float)
+    found = _body_hits(polygons_at(q_a, polys_a), polygons_at(q_b, polys_b))
+    if not found:
+        return 0.0, np.zeros(6), np.zeros((6, 6)), []
+    into_b, delta, point, normal = (
+        np.concatenate([getattr(h, name) for _, _, h in found])
+        for name in ("into_b", "delta", "point", "normal")
+    )
+    length = np.concatenate([np.where(h.into_b, lengths_b[j], lengths_a[i]) for i, j, h in found])
+    u, f, k = _law(delta, length, width, contact_modulus, c1, c2, regularization)
+    grad, hess = _oriented_derivatives(into_b, point, normal, q_a, q_b)
+    hessian = np.einsum("k,ki,kj->ij", k, grad, grad) + np.einsum("k,kij->ij", f, hess)
+    contacts, start = [], 0
+    for i, j, h in found:
+        contacts += _records(h, i, j, f[start : start + len(h.delta)])
+        start += len(h.delta)
+    return float(u.sum()), f @ grad, hessian, contacts
+
+
+def pair_energy(
+    q_a: np.ndarray,
+    q_b: np.ndarray,
+    polys_a: Sequence[np.ndarray],
+    polys_b: Sequence[np.ndarray],
+    lengths_a: Sequence[float],
+    lengths_b: Sequence[float],
+    *,
+    width: float,
+    contact_modulus: float,
+    c1: float = C1,
+    c2: float = C2,
+    regularization: float = REGULARIZATION,
+) -> float:
+    """Contact energy only (for line searches), force * length; arguments as
+    :func:`pair_energy_gradient_hessian`."""
+    found = _body_hits(polygons_at(np.asarray(q_a), polys_a), polygons_at(np.asarray(q_b), polys_b))
+    if not found:
+        return 0.0
+    delta = np.concatenate([h.delta for _, _, h in found])
+    length = np.concatenate([np.where(h.into_b, lengths_b[j], lengths_a[i]) for i, j, h in found])
+    law = _law(delta, length, width, contact_modulus, c1, c2, regularization)
+    return float(law[0].sum())
+
+
+def _oriented_derivatives(into_b, point, normal, q_a, q_b):
+    """:func:`_penetration_derivatives` for mixed directions, in (a, b) DOF order."""
+    x_v = np.where(into_b[:, None], q_a[:2], q_b[:2])
+    x_e = np.where(into_b[:, None], q_b[:2], q_a[:2])
+    grad, hess = _penetration_derivatives(point, normal, x_v, x_e)
+    swap = ~into_b  # the vertex body is b: its DOFs come first, swap them back
+    if swap.any():
+        grad[swap] = grad[swap][:, _PERM]
+        hess[swap] = hess[swap][:, _PERM][:, :, _PERM]
+    return grad, hess
+
+
+def _body_hits(cur_a: list[np.ndarray], cur_b: list[np.ndarray]) -> list[tuple[int, int, _Hits]]:
+    """Broad and narrow phase over the polygon pairs of two bodies."""
+    boxes_b = [bounding_box(p) for p in cur_b]
+    found = []
+    for i, pa in enumerate(cur_a):
+        box_a = bounding_box(pa)
+        for j, pb in enumerate(cur_b):
+            if bounding_boxes_overlap(box_a, boxes_b[j]):
+                hits = _pair_hits(pa, pb)
+                if hits is not None:
+                    found.append((i, j, hits))
+    return found
