@@ -33,25 +33,32 @@ def main() -> None:
               help="number of equal steps (each cut adaptively when needed)")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for compression.csv, summary.json and the figures")
+@click.option("--profile-at", "profile_at", type=float, default=None,
+              help="also write curvature.csv and curvature.png at this delta_L")
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def compress_command(design_file: Path, to: float, steps: int, out: Path, quiet: bool) -> None:
+def compress_command(design_file: Path, to: float, steps: int, out: Path,
+                     profile_at: float | None, quiet: bool) -> None:
     """Compress DESIGN_FILE (TOML) by end shortening from 0 to --to."""
     try:
         design = load_design(design_file)
     except DesignError as exc:
         _fail(str(exc))
+    if profile_at is not None and not 0 <= profile_at <= to:
+        _fail(f"--profile-at {profile_at:g} lies outside the run (0 to --to {to:g})")
     with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
         try:
             result = compress(design, to=to, steps=steps,
                               progress=lambda k: bar.update(k - bar.n))
         except ValueError as exc:
             _fail(f"--to/--steps: {exc}")
-    result.save(out)
-    f_cr = result.critical_force
+    result.save(out, profile_at=profile_at)
+    f_cr, first = result.critical_force, result.first_contact_delta_L
     click.echo(
         f"{result.status}: {len(result.end_shortening)} states to delta_L = "
         f"{result.end_shortening[-1]:.6g}; F_cr = "
         + (f"{f_cr:.6g}" if f_cr is not None else "not reached")
+        + f"; mode {result.mode or '-'}; first contact at "
+        + (f"delta_L = {first:.4g}" if first is not None else "none")
         + f"; files in {out}"
     )
     if result.status != "converged":

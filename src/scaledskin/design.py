@@ -25,6 +25,7 @@ from pydantic import (
 )
 
 __all__ = [
+    "Bond",
     "Contact",
     "Design",
     "DesignError",
@@ -175,6 +176,32 @@ class Contact(_Frozen):
                                                  strict=True)] = 1e-2
 
 
+class Bond(_Frozen):
+    """A compliant bond between each scale and the membrane (an option; default: rigid).
+
+    The paper bonds scales perfectly, so the membrane under a scale is rigid and only the
+    gaps bend. With a ``[bond]`` table the membrane under the scales is meshed too and each
+    scale is tied to the nodes beneath it by an elastic layer of thickness ``thickness``,
+    modulus ``modulus`` and shear modulus ``shear_modulus`` (springs
+    ``k_n = E_b w l / h_b`` and ``k_t = G_b w l / h_b`` over each node's tributary length
+    ``l``). Defaults model the membrane's own half thickness as the layer: ``E_b = E``,
+    ``G_b = E_b / 3`` (incompressible), ``h_b = t_m / 2``.
+    """
+
+    modulus: PositiveFloat | None = None
+    shear_modulus: PositiveFloat | None = None
+    thickness: PositiveFloat | None = None
+
+    def modulus_for(self, membrane: Membrane) -> float:
+        return self.modulus or membrane.modulus
+
+    def shear_modulus_for(self, membrane: Membrane) -> float:
+        return self.shear_modulus or self.modulus_for(membrane) / 3.0
+
+    def thickness_for(self, membrane: Membrane) -> float:
+        return self.thickness or 0.5 * membrane.thickness
+
+
 class Design(_Frozen):
     """A complete design: what the studies take as input, and carry in their results."""
 
@@ -183,6 +210,7 @@ class Design(_Frozen):
     imperfection: Imperfection = Imperfection()
     mesh: Mesh = Mesh()
     contact: Contact = Contact()
+    bond: Bond | None = None
     name: str | None = None
 
     @field_validator("scales", mode="before")

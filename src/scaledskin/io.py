@@ -50,6 +50,8 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
 
 
 def _format(value: Any) -> str:
+    if isinstance(value, str):
+        return value
     if isinstance(value, bool | np.bool_):
         return str(int(value))
     if isinstance(value, int | np.integer):
@@ -91,6 +93,10 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
         "converged_states": len(result.end_shortening),
         "step_cuts": result.cuts,
         "bifurcations_delta_L": list(result.bifurcations),
+        "first_contact_delta_L": result.first_contact_delta_L,
+        "all_closed_delta_L": result.all_closed_delta_L,
+        "mode": result.mode,
+        "max_contacts": int(result.n_contacts.max()) if len(result.n_contacts) else 0,
         "final": {
             "delta_L": result.end_shortening[-1] if len(result.end_shortening) else None,
             "F_L": result.force[-1] if len(result.force) else None,
@@ -106,8 +112,30 @@ def save_compression(result: CompressionResult, directory: Path,
 
     directory.mkdir(parents=True, exist_ok=True)
     write_csv(directory / "compression.csv", compression_columns(result))
-    write_json(directory / "summary.json", compression_summary(result))
+    write_csv(directory / "contacts.csv", contact_columns(result))
+    summary = compression_summary(result)
+    if profile_at is not None and len(result.states):
+        index = result.state_index(profile_at)
+        profile = result.curvature_at(profile_at)
+        hinges = result.hinge_curvatures_at(profile_at)
+        write_csv(directory / "curvature.csv", profile)
+        write_csv(directory / "hinge_curvature.csv", hinges)
+        plot.curvature(profile, hinges, result.end_shortening[index],
+                       directory / "curvature.png")
+        summary["profile_delta_L"] = float(result.end_shortening[index])
+    write_json(directory / "summary.json", summary)
     if len(result.end_shortening):
         plot.compression_curve(result, directory / "compression.png")
         plot.shapes(result, directory / "shapes.png")
     return directory
+
+
+def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
+    """``contacts.csv``: one row per penetrating vertex per state."""
+    rows = [(k, result.end_shortening[k], c.bodies[0], c.bodies[1], c.record.kind,
+             c.record.into, c.record.delta, c.record.force, *c.record.point)
+            for k, contacts in enumerate(result.contacts) for c in contacts]
+    names = ["step", "delta_L", "body_a", "body_b", "kind", "penetrating", "penetration",
+             "force", "x", "y"]
+    columns = list(zip(*rows, strict=True)) if rows else [[] for _ in names]
+    return {n: np.array(v, dtype=object) for n, v in zip(names, columns, strict=True)}

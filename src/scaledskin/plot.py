@@ -58,13 +58,36 @@ def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=N
     for body in model.rigid_bodies:
         centre = q[body.dofs[:2]]
         turn = rotation(q[body.dofs[2]])
-        edges = centre + body.edge_offsets @ turn.T
-        ax.plot(edges[:, 0], edges[:, 1], "-", color=color, lw=2.5)
+        if body.rigid_membrane:
+            edges = centre + body.edge_offsets @ turn.T
+            ax.plot(edges[:, 0], edges[:, 1], "-", color=color, lw=2.5)
         for poly in body.polygons:
             verts = centre + poly @ turn.T
             ax.add_patch(Polygon(verts, closed=True, fc=color, ec="k", lw=0.5, alpha=0.35))
     for contact in contacts:
         ax.plot(*contact.point, "o", color="C3", ms=3)
+
+
+def curvature(profile: dict, hinges: dict, end_shortening: float, path: Path) -> Path:
+    """Membrane curvature against position: each free stretch of beams (bonded stretches
+    are rigid, zero) and, for scaled strips, the smeared curvature at each gap."""
+    fig, ax = plt.subplots(figsize=(6.5, 3.5))
+    x, kappa = profile["x"], profile["kappa"]
+    breaks = np.flatnonzero(np.diff(x) > 3.0 * np.median(np.diff(x))) + 1
+    for i, (xs, ks) in enumerate(zip(np.split(x, breaks), np.split(kappa, breaks),
+                                     strict=True)):
+        ax.plot(xs, ks, "-", color="C0", lw=1.0, label="membrane (free stretches)" if i == 0
+                else None)
+    if len(hinges["x"]):
+        ax.plot(hinges["x"], hinges["kappa_smeared"], "o--", color="C3", ms=4, lw=0.8,
+                label="smeared: body rotation / pitch")
+        ax.legend(fontsize=8)
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("position along the membrane (reference arc length)")
+    ax.set_ylabel(r"curvature $\kappa$")
+    ax.set_title(rf"curvature at $\delta_L$ = {end_shortening:.3g}")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
 
 
 def shapes(result: CompressionResult, path: Path, count: int = 5) -> Path:

@@ -10,12 +10,14 @@ numbered along the membrane, so the beam part of the tangent is banded.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..design import Design
+from .bond import layer_stiffness
 from .geometry import arc_points, rotation
 from .layout import ScalePlacement, bonded_regions, free_segments, placements
 
@@ -38,6 +40,8 @@ class Body:
     contact_moduli: tuple[float, ...]
     is_clamp: bool
     edge_offsets: np.ndarray  # (2, 2): the bonded membrane's ends relative to the reference
+    rigid_membrane: bool = True  # False: a scale on a compliant bond, the membrane beneath
+    faces: tuple[str, ...] = ()  # faces its scales are on
 
 
 @dataclass(frozen=True)
@@ -51,6 +55,24 @@ class MembranePoint:
     def position(self, q: np.ndarray) -> np.ndarray:
         """Current (x, y) of the point, length units."""
         return q[self.dofs[:2]] + rotation(q[self.dofs[2]]) @ self.offset
+
+
+@dataclass(frozen=True)
+class Bonds:
+    """Compliant-bond springs (see :mod:`.bond`), one row per bonded membrane node.
+
+    ``dofs`` (n_b, 6) are the node's and the scale's DOFs; ``a0``, ``b0``, ``t0`` (n_b, 2) the
+    reference offsets and layer tangent; ``k_t``, ``k_n`` (n_b,) the stiffnesses (force /
+    length); ``hessian_index`` the flat indices for assembly.
+    """
+
+    dofs: np.ndarray
+    a0: np.ndarray
+    b0: np.ndarray
+    t0: np.ndarray
+    k_t: np.ndarray
+    k_n: np.ndarray
+    hessian_index: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -78,6 +100,8 @@ class Model:
     driven_dof: int
     midpoint: MembranePoint
     hessian_index: np.ndarray
+    bonds: Bonds | None = None
+    element_s: np.ndarray | None = None  # (n_e, 2) reference arc length of element ends
 
     @property
     def rigid_bodies(self) -> tuple[Body, ...]:
@@ -145,11 +169,17 @@ def _make_body(numbering, design, s0, s1, scales, is_clamp) -> Body:
     edges = np.array([[x[1], y[1]], [x[2], y[2]]]) - reference
     return Body(numbering.take(), reference, (s0, s1), polygons,
                 tuple(s.length for s in scales), tuple(s.contact_modulus for s in scales),
-                is_clamp, edges)
+                is_clamp, edges, faces=tuple(sorted({s.face for s in scales})))
 
 
 def build_model(design: Design) -> Model:
-    """Discretise a design: number the DOFs, mesh the free segments, set the bodies."""
+    """Discretise a design: number the DOFs, mesh the free segments, set the bodies.
+
+    With ``design.bond`` set, the membrane under the scales is meshed too and each scale is
+    a rigid body of its own, tied to the membrane nodes beneath it by bond springs.
+    """
+    if design.bond is not None:
+        return _build_bonded(design)
     membrane = design.membrane
     length, curvature = membrane.length, design.imperfection.curvature_star / membrane.length
     scales = placements(design)
@@ -177,9 +207,62 @@ def build_model(design: Design) -> Model:
             else:
                 offset = np.array([x, y]) - body.reference_point
                 seg_points.append(MembranePoint(body.dofs, offset, float(s)))
-        points.extend(seg_points if not points else seg_points[1:])
+        points.extend(seg_points)  # a body's two edge points bound its rigid stretch
         elements.extend(zip(seg_points[:-1], seg_points[1:], strict=True))
     return _finish(design, numbering, bodies, elements, points)
+
+
+def _build_bonded(design: Design) -> Model:
+    membrane = design.membrane
+    length, curvature = membrane.length, design.imperfection.curvature_star / membrane.length
+    scales = placements(design)
+    cuts = sorted({0.0, length} | {v for s in scales for v in (s.x0, s.x1)})
+    numbering = _Numbering()
+    left = _make_body(numbering, design, 0.0, 0.0, (), True)
+    bodies, points = [left], [MembranePoint(left.dofs, np.zeros(2), 0.0)]
+    s_nodes = np.unique(np.concatenate(
+        [_segment_nodes(a, b, design) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]))
+    scale_bodies = {}
+    for s in s_nodes[1:-1]:
+        points.append(MembranePoint(numbering.take(), np.zeros(2), float(s)))
+        for i, scale in enumerate(scales):
+            if abs(scale.x0 - s) < 1e-12 * length:
+                body = _make_body(numbering, design, scale.x0, scale.x1, (scale,), False)
+                body = dataclasses.replace(body, rigid_membrane=False)
+                scale_bodies[i] = body
+                bodies.append(body)
+    right = _make_body(numbering, design, length, length, (), True)
+    bodies.append(right)
+    points.append(MembranePoint(right.dofs, np.zeros(2), length))
+    elements = list(zip(points[:-1], points[1:], strict=True))
+    bonds = _bonds(design, scales, scale_bodies, points, numbering.count, curvature)
+    return dataclasses.replace(_finish(design, numbering, bodies, elements, points), bonds=bonds)
+
+
+def _bonds(design, scales, scale_bodies, points, n_dof, curvature) -> Bonds:
+    """One spring per membrane node under each scale, over its tributary length."""
+    bond, membrane = design.bond, design.membrane
+    s_all = np.array([p.s for p in points])
+    rows = []
+    for i, scale in enumerate(scales):
+        body = scale_bodies[i]
+        under = np.flatnonzero((s_all >= scale.x0 - 1e-12) & (s_all <= scale.x1 + 1e-12))
+        s = s_all[under]
+        edges = np.concatenate([[s[0]], 0.5 * (s[1:] + s[:-1]), [s[-1]]])
+        x, y, angle = arc_points(s, membrane.length, curvature)
+        side = 1.0 if scale.face == "top" else -1.0
+        a0 = side * 0.5 * membrane.thickness * np.stack([-np.sin(angle), np.cos(angle)], 1)
+        b0 = np.stack([x, y], 1) + a0 - body.reference_point
+        turn = np.arctan2(body.edge_offsets[1, 1] - body.edge_offsets[0, 1],
+                          body.edge_offsets[1, 0] - body.edge_offsets[0, 0])
+        t0 = np.tile([np.cos(turn), np.sin(turn)], (len(s), 1))
+        k_t, k_n = layer_stiffness(bond.modulus_for(membrane), bond.shear_modulus_for(membrane),
+                                   bond.thickness_for(membrane), membrane.width, np.diff(edges))
+        dofs = np.array([np.concatenate([points[j].dofs, body.dofs]) for j in under])
+        rows.append((dofs, a0, b0, t0, np.broadcast_to(k_t, len(s)), np.broadcast_to(k_n, len(s))))
+    dofs, a0, b0, t0, k_t, k_n = (np.concatenate(parts) for parts in zip(*rows, strict=True))
+    index = (dofs[:, :, None] * n_dof + dofs[:, None, :]).ravel()
+    return Bonds(dofs, a0, b0, t0, np.array(k_t), np.array(k_n), index)
 
 
 def _finish(design, numbering, bodies, elements, points) -> Model:
@@ -209,6 +292,7 @@ def _finish(design, numbering, bodies, elements, points) -> Model:
         ea=np.full(n_e, membrane.axial_stiffness), ei=np.full(n_e, membrane.bending_stiffness),
         node_points=tuple(points), bodies=tuple(bodies), free_dofs=free,
         driven_dof=int(bodies[-1].dofs[0]), midpoint=midpoint, hessian_index=index,
+        element_s=np.array([[a.s, b.s] for a, b in elements]),
     )
 
 

@@ -15,9 +15,10 @@ import numpy as np
 
 from .assembly import Model
 from .beam import beam_energy, beam_energy_gradient_hessian
+from .bond import bond_energy, bond_energy_gradient_hessian
 from .contact_assembly import contact_energy, contact_terms
 
-__all__ = ["Evaluation", "energy", "evaluate"]
+__all__ = ["Evaluation", "element_coordinates", "energy", "evaluate"]
 
 
 @dataclass(frozen=True)
@@ -32,7 +33,7 @@ class Evaluation:
     contacts: tuple = ()
 
 
-def _element_dofs(model: Model, q: np.ndarray):
+def element_coordinates(model: Model, q: np.ndarray):
     """Element node coordinates (n_e, 6) through the rigid map, and current offsets."""
     qe = q[model.element_dofs]
     theta = qe[:, [2, 5]]
@@ -47,13 +48,27 @@ def _element_dofs(model: Model, q: np.ndarray):
 
 
 def membrane_energy(model: Model, q: np.ndarray) -> float:
-    """Strain energy of the membrane, force length."""
-    qe, _, _ = _element_dofs(model, q)
-    return float(beam_energy(qe, model.l0, model.beta0, model.ea, model.ei).sum())
+    """Strain energy of the membrane (and of the compliant bonds, if any), force length."""
+    qe, _, _ = element_coordinates(model, q)
+    energy = float(beam_energy(qe, model.l0, model.beta0, model.ea, model.ei).sum())
+    if model.bonds is not None:
+        b = model.bonds
+        energy += float(bond_energy(q[b.dofs], b.a0, b.b0, b.t0, b.k_t, b.k_n).sum())
+    return energy
+
+
+def _bond_terms(model: Model, q: np.ndarray, gradient, hessian) -> float:
+    b = model.bonds
+    u_b, g_b, h_b = bond_energy_gradient_hessian(q[b.dofs], b.a0, b.b0, b.t0, b.k_t, b.k_n)
+    gradient += np.bincount(b.dofs.ravel(), g_b.ravel(), minlength=model.n_dof)
+    if hessian is not None:
+        n = model.n_dof
+        hessian += np.bincount(b.hessian_index, h_b.ravel(), minlength=n * n).reshape(n, n)
+    return float(u_b.sum())
 
 
 def _membrane_terms(model: Model, q: np.ndarray, with_hessian: bool):
-    qe, ox, oy = _element_dofs(model, q)
+    qe, ox, oy = element_coordinates(model, q)
     u_e, g_e, h_e = beam_energy_gradient_hessian(qe, model.l0, model.beta0, model.ea, model.ei)
     # J = d(node coords)/d(DOFs) is the identity but for the rotation columns 2 and 5:
     # J[:, r] = e_r - o_y e_x + o_x e_y (the rigid map), so J^T v touches only entries r
@@ -82,5 +97,7 @@ def energy(model: Model, q: np.ndarray) -> float:
 def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True) -> Evaluation:
     """Energy, gradient and (optionally) Hessian of the total potential at ``q``."""
     u_m, gradient, hessian = _membrane_terms(model, q, with_hessian)
+    if model.bonds is not None:
+        u_m += _bond_terms(model, q, gradient, hessian)
     u_c, contacts = contact_terms(model, q, gradient, hessian)
     return Evaluation(u_m + u_c, u_m, u_c, gradient, hessian, contacts)

@@ -16,6 +16,8 @@ import scipy.linalg
 
 __all__ = ["NewtonResult", "SolverSettings", "factorize", "newton"]
 
+MAX_STEP = 0.2  # largest scaled Newton step: 20 % of L_m in position, 0.2 rad in rotation
+
 
 @dataclass(frozen=True)
 class SolverSettings:
@@ -151,6 +153,9 @@ def newton(evaluate: Callable, q0: np.ndarray, free: np.ndarray, scale: np.ndarr
             started_unstable = started_unstable or (iteration == 0 and not positive)
             if dq is None or not np.all(np.isfinite(dq)):
                 break
+            size = float(np.max(np.abs(dq / s_free)))
+            if size > MAX_STEP:  # a near-singular tangent: keep the step physical
+                dq *= MAX_STEP / size
             q, ev, step = _line_search(evaluate, q, ev, free, dq, s_free, residual,
                                        level, definite, settings)
             increment = float(np.max(np.abs(step * dq / s_free)))
@@ -178,9 +183,8 @@ def _acceptable(ev, trial_ev, trial_res, residual, step, slope, descent):
 
 def _line_search(evaluate, q, ev, free, dq, s_free, residual, level, definite, settings):
     """Backtrack the Newton step. With a positive definite tangent the step descends the
-    energy and must decrease it (Armijo): a step that jumps deep into a stiff contact is
-    cut back to the touching state instead of oscillating. Otherwise (unstable states of
-    a constrained path) the scaled residual norm is the merit."""
+    energy and must decrease it (Armijo); otherwise (unstable states of a constrained
+    path) the scaled residual norm is the merit."""
     best = None
     step = 1.0
     slope = float(ev.gradient[free] @ dq)

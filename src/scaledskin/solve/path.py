@@ -17,6 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from .minimize import descend
 from .newton import NewtonResult, SolverSettings, factorize, newton
 
@@ -110,8 +111,12 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
                 continue
             stable = _is_stable(problem, result) if settings.stability_check else True
             velocity = (result.q - points[-1].q) / h
-            if result.started_unstable and stable and settings.stability_check:
-                bifurcations.append(float(t))  # the descent already left the lost branch
+            same_contacts = (len(result.evaluation.contacts)
+                             == len(points[-1].evaluation.contacts))
+            if result.started_unstable and stable and settings.stability_check and same_contacts:
+                # the descent already left the lost branch (a contact onset, which also
+                # makes the predicted tangent indefinite, is not a bifurcation)
+                bifurcations.append(float(t))
             if not stable:
                 result, stable = _leave_unstable(problem, result, settings)
                 bifurcations.append(float(t))

@@ -19,6 +19,7 @@ from ..model.assembly import Model, build_model
 from ..model.energy import evaluate
 from ..solve.newton import SolverSettings
 from ..solve.path import PathResult, Problem, follow_path
+from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
 
 __all__ = ["CompressionResult", "compress", "critical_force"]
 
@@ -116,6 +117,40 @@ class CompressionResult:
         """``F_L L_m^2 / (E I)``."""
         m = self.design.membrane
         return self.force * m.length**2 / m.bending_stiffness
+
+    @property
+    def first_contact_delta_L(self) -> float | None:
+        """End shortening of the first state with a scale-to-scale contact (None: never)."""
+        touching = np.flatnonzero(self.n_contacts > 0)
+        return float(self.end_shortening[touching[0]]) if len(touching) else None
+
+    @property
+    def all_closed_delta_L(self) -> float | None:
+        """End shortening of the first state with every gap of a face closed (None: never)."""
+        if not self.model.rigid_bodies:
+            return None
+        for t, contacts in zip(self.end_shortening, self.contacts, strict=True):
+            if contacts and closed_gaps(self.model, contacts)[1]:
+                return float(t)
+        return None
+
+    @property
+    def mode(self) -> str | None:
+        """Mode of the last state from its shape (:func:`classify_mode`)."""
+        return classify_mode(self.model, self.states[-1]) if self.states else None
+
+    def state_index(self, end_shortening: float) -> int:
+        """Index of the converged state nearest to ``end_shortening``."""
+        return int(np.argmin(np.abs(self.end_shortening - end_shortening)))
+
+    def curvature_at(self, end_shortening: float) -> dict[str, np.ndarray]:
+        """Membrane curvature profile at the state nearest ``end_shortening``
+        (:func:`curvature_profile`)."""
+        return curvature_profile(self.model, self.states[self.state_index(end_shortening)])
+
+    def hinge_curvatures_at(self, end_shortening: float) -> dict[str, np.ndarray]:
+        """Smeared curvature at each gap (:func:`hinge_curvatures`)."""
+        return hinge_curvatures(self.model, self.states[self.state_index(end_shortening)])
 
     @property
     def critical_force(self) -> float | None:

@@ -1,0 +1,94 @@
+"""What a state shows: its mode, the membrane's curvature, which gaps are closed.
+
+Pure functions of a model and a state vector; the studies and the reports call them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.assembly import Model
+from ..model.energy import element_coordinates
+
+__all__ = ["adjacent_pairs", "classify_mode", "closed_gaps", "curvature_profile",
+           "hinge_curvatures"]
+
+
+def _deflection(model: Model, q: np.ndarray) -> np.ndarray:
+    """Transverse displacement of every membrane node, length."""
+    return np.array([p.position(q)[1] - p.position(model.q_ref)[1] for p in model.node_points])
+
+
+def classify_mode(model: Model, q: np.ndarray) -> str | None:
+    """``"Ie"``, ``"Ii"``, ``"I"`` or ``"II"`` from the shape; ``None`` while still flat.
+
+    Mode I is a single bow (C shape), mode II an S shape (the deflection changes sign with
+    both lobes at least 20 % of the largest). For scales on one face only, a bow away from
+    that face puts them on the extrados (``Ie``), toward it on the intrados (``Ii``); a
+    bare or two-faced design is plain ``I``.
+    """
+    y = _deflection(model, q)
+    peak = np.max(np.abs(y))
+    if peak < 1e-6 * model.design.membrane.length:
+        return None
+    if y.max() > 0.2 * peak and y.min() < -0.2 * peak:
+        return "II"
+    faces = {f for b in model.rigid_bodies for f in b.faces}
+    if len(faces) != 1:
+        return "I"
+    bows_up = y[np.argmax(np.abs(y))] > 0
+    return "Ie" if bows_up == (faces == {"top"}) else "Ii"
+
+
+def curvature_profile(model: Model, q: np.ndarray) -> dict[str, np.ndarray]:
+    """Membrane curvature along its length, one value per beam element.
+
+    ``kappa = kappa0 + (theta_2 - theta_1) / l0``, the element's mean curvature (1/length,
+    positive counter-clockwise), at the element's reference mid-length ``x`` (arc length)
+    and current mid-point ``x_current``; bonded (rigid) segments have zero curvature.
+    """
+    dofs = model.element_dofs
+    turn = q[dofs[:, 5]] - q[dofs[:, 2]]
+    ends, _, _ = element_coordinates(model, q)
+    return {
+        "x": model.element_s.mean(axis=1),
+        "x_current": 0.5 * (ends[:, 0] + ends[:, 3]),
+        "kappa": model.curvature + turn / model.l0,
+    }
+
+
+def adjacent_pairs(model: Model) -> dict[str, list[tuple[int, int]]]:
+    """Per face, the consecutive bodies (indices into ``rigid_bodies``) with scales there."""
+    bodies = model.rigid_bodies
+    order = sorted(range(len(bodies)), key=lambda i: bodies[i].s_range[0])
+    pairs = {}
+    for face in ("top", "bottom"):
+        on_face = [i for i in order if face in bodies[i].faces]
+        pairs[face] = [tuple(sorted(p)) for p in zip(on_face, on_face[1:], strict=False)]
+    return pairs
+
+
+def closed_gaps(model: Model, contacts) -> tuple[int, bool]:
+    """Number of gaps (adjacent pairs on a face) in contact, and whether every gap of some
+    face is closed."""
+    touching = {c.bodies for c in contacts}
+    per_face = {f: sum(p in touching for p in pairs)
+                for f, pairs in adjacent_pairs(model).items() if pairs}
+    closed = sum(per_face.values())
+    all_closed = any(per_face[f] == len(adjacent_pairs(model)[f]) for f in per_face)
+    return closed, all_closed
+
+
+def hinge_curvatures(model: Model, q: np.ndarray) -> dict[str, np.ndarray]:
+    """Smeared curvature of the scaled strip at each gap: the rotation of the next body (or
+    clamp) relative to the previous one over the distance between their centres
+    (1/length), at the gap's mid-point ``x``. Empty for a bare strip."""
+    unique = {b.s_range: b for b in reversed(model.bodies)}  # one per x-range
+    bodies = sorted(unique.values(), key=lambda b: b.s_range[0])
+    if len(bodies) <= 2:
+        return {"x": np.zeros(0), "kappa_smeared": np.zeros(0)}
+    centres = np.array([0.5 * sum(b.s_range) for b in bodies])
+    rotations = np.array([q[b.dofs[2]] for b in bodies])
+    gaps = np.array([0.5 * (a.s_range[1] + b.s_range[0]) for a, b in zip(bodies, bodies[1:],
+                                                                          strict=False)])
+    return {"x": gaps, "kappa_smeared": np.diff(rotations) / np.diff(centres)}
