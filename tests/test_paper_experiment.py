@@ -1,0 +1,134 @@
+"""The paper's experiment design (six scales t = 2.5, L = 7.75, d = 0.5 mm, E_ct = 3 GPa on
+one face of the bare strip): P2-P4 of SPEC.md.
+
+Each test prints the paper's number beside the model's and asserts the model's own value
+within a stated tolerance. Where the model as specified (perfectly rigid bonded segments)
+cannot give the paper's number the assertion is on what the model gives, and
+``docs/validation.md`` gives both numbers and the reason (no tuning).
+"""
+
+import numpy as np
+import pytest
+
+import scaledskin
+from scaledskin.design import Bond
+from scaledskin.paper.designs import bare_strip, paper_experiment
+
+pytestmark = pytest.mark.validation
+
+STEPS = 120  # delta_L = 0 to 6 mm in 0.05 mm steps
+
+
+@pytest.fixture(scope="module")
+def bare():
+    return scaledskin.compress(bare_strip(), to=6.0, steps=STEPS)
+
+
+@pytest.fixture(scope="module")
+def extrados():
+    """Mode Ie: kappa* > 0 bows the strip toward +y, away from the top scales."""
+    return scaledskin.compress(paper_experiment(curvature_star=1e-4), to=6.0, steps=STEPS)
+
+
+@pytest.fixture(scope="module")
+def intrados():
+    """Mode Ii: kappa* < 0 bows the strip toward -y, the top scales on the concave side."""
+    return scaledskin.compress(paper_experiment(curvature_star=-1e-4), to=6.0, steps=STEPS)
+
+
+@pytest.fixture(scope="module")
+def bonded():
+    """The compliant-bond option (membrane's half thickness as an elastic layer), mode Ie."""
+    design = paper_experiment(curvature_star=1e-4).model_copy(update={"bond": Bond()})
+    return scaledskin.compress(design, to=6.0, steps=60)
+
+
+def test_both_modes_compress_to_6_mm_with_every_step_converged(extrados, intrados):
+    for result, mode in ((extrados, "Ie"), (intrados, "Ii")):
+        assert result.status == "converged"
+        assert result.cuts == 0
+        assert result.end_shortening[-1] == pytest.approx(6.0)
+        assert result.mode == mode
+        assert np.all(result.stable)
+
+
+def test_p2_critical_force_ratio(bare, extrados, intrados, bonded):
+    """Paper: about 3. Rigid bonded segments leave 3.5 mm of the 50 mm strip to bend:
+    the model gives about 11.7 (docs/validation.md); the compliant bond about 4.4."""
+    ratio_e = extrados.critical_force / bare.critical_force
+    ratio_i = intrados.critical_force / bare.critical_force
+    print(f"P2 F_cr scaled / bare: paper ~3, rigid bond {ratio_e:.2f} (Ie) {ratio_i:.2f} (Ii), "
+          f"compliant bond {bonded.critical_force / bare.critical_force:.2f}")
+    assert ratio_e == pytest.approx(ratio_i, rel=1e-3)  # identical until the scales touch
+    assert ratio_e == pytest.approx(11.6, rel=0.03)
+    assert bonded.critical_force / bare.critical_force == pytest.approx(4.4, rel=0.05)
+    assert 1.0 < bonded.critical_force / bare.critical_force < ratio_e
+
+
+def test_p3_contact_onsets_in_mode_ii(intrados):
+    """Paper (experiment; DEM agrees): first contact at 1.2 mm, all gaps closed at 4.2 mm.
+    The rigid-segment model closes its gaps earlier: 0.55 and 1.8 mm (see docs)."""
+    first, closed = intrados.first_contact_delta_L, intrados.all_closed_delta_L
+    print(f"P3 mode Ii onsets: paper 1.2 / 4.2 mm, model {first} / {closed} mm")
+    assert first == pytest.approx(0.55, abs=0.051)
+    assert closed == pytest.approx(1.8, abs=0.11)
+    assert first < closed
+    # contact stiffens: the force at 6 mm is many times the extrados one
+    assert intrados.force[-1] > 10 * intrados.critical_force
+
+
+def test_p3_no_contact_ever_in_mode_ie(extrados):
+    assert extrados.n_contacts.max() == 0
+    assert extrados.first_contact_delta_L is None
+
+
+def _interior_hinges(result):
+    kappa = result.hinge_curvatures_at(6.0)["kappa_smeared"]
+    return kappa[1:-1]  # the two clamp hinges bend the other way in both modes
+
+
+def test_p4_curvature_uniform_in_ii_and_localised_in_ie(extrados, intrados):
+    """Paper fig. 4d: Ii near-uniform (an arc), Ie localised at the ends and the middle."""
+    ii, ie = _interior_hinges(intrados), _interior_hinges(extrados)
+    print(f"P4 interior hinge curvatures at 6 mm: Ii {np.round(ii, 4)}, Ie {np.round(ie, 4)}")
+    assert np.all(ii > 0)  # one sign: an arc
+    assert ii.max() / ii.min() < 2.0
+    assert np.sign(ie.min()) != np.sign(ie.max())  # Ie bends back and forth
+    assert np.argmax(np.abs(ie)) == len(ie) // 2  # its largest bend is the middle gap
+    ends = extrados.hinge_curvatures_at(6.0)["kappa_smeared"][[0, -1]]
+    assert np.all(np.abs(ends) > np.abs(ie).max())  # and the ends bend more still
+
+
+def test_curvature_profile_covers_the_free_membrane(intrados):
+    profile = intrados.curvature_at(6.0)
+    assert len(profile["x"]) == len(intrados.model.l0)
+    assert np.all((profile["x"] > 0) & (profile["x"] < 50))
+    assert np.all(np.isfinite(profile["kappa"]))
+
+
+def test_results_do_not_depend_on_the_contact_regularisation():
+    """A factor of 100 on the regularisation changes the force by far less than 1 %."""
+    runs = [scaledskin.compress(paper_experiment(curvature_star=-1e-4).model_copy(
+        update={"contact": scaledskin.Contact(regularization=r)}), to=3.0, steps=60)
+        for r in (1e-2, 1e-4)]
+    grid = np.linspace(0.05, 3.0, 60)
+    forces = [np.array([r.force[r.state_index(g)] for g in grid]) for r in runs]
+    assert np.max(np.abs(forces[0] / forces[1] - 1)) < 0.01
+    assert runs[0].energy[-1] == pytest.approx(runs[1].energy[-1], rel=0.01)
+    assert runs[0].first_contact_delta_L == pytest.approx(runs[1].first_contact_delta_L,
+                                                          abs=0.051)
+
+
+@pytest.mark.slow
+def test_mesh_convergence_of_the_scaled_compression():
+    """Elements per free segment 4, 8, 16 against 32: the differences fall."""
+    def run(n):
+        design = paper_experiment(curvature_star=-1e-4).model_copy(
+            update={"mesh": scaledskin.Mesh(elements_per_segment=n)})
+        return scaledskin.compress(design, to=1.5, steps=30)
+
+    reference = run(32)
+    errors = [abs(run(n).force[-1] / reference.force[-1] - 1) for n in (4, 8, 16)]
+    print(f"scaled mesh convergence, F_L at 1.5 mm: relative differences {errors}")
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[1] < 1e-3
