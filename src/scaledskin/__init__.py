@@ -10,6 +10,9 @@ The public API::
 __version__ = "0.1.0"
 
 from .design import (  # noqa: E402
+    Bond as Bond,
+)
+from .design import (  # noqa: E402
     Contact as Contact,
 )
 from .design import (  # noqa: E402
@@ -39,3 +42,5 @@ from .design import (  # noqa: E402
 from .solve.newton import SolverSettings as SolverSettings  # noqa: E402
 from .studies.compression import CompressionResult as CompressionResult  # noqa: E402
 from .studies.compression import compress as compress  # noqa: E402
+from .studies.landscape import LandscapeResult as LandscapeResult  # noqa: E402
+from .studies.landscape import landscape as landscape  # noqa: E402

@@ -65,6 +65,32 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
         _fail(f"compression stopped early: {result.message} (the states reached are saved)", 1)
 
 
+@main.command("landscape")
+@click.argument("design_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--end-shortening-star", "star", type=float, default=0.1, show_default=True,
+              help="delta_L / L_m held during the probe")
+@click.option("--steps", type=click.IntRange(min=8), default=120, show_default=True,
+              help="probe steps over the whole sweep")
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="directory for landscape.csv, modes.json and the figures")
+def landscape_command(design_file: Path, star: float, steps: int, out: Path) -> None:
+    """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes."""
+    from .studies.landscape import landscape
+
+    try:
+        design = load_design(design_file)
+        result = landscape(design, end_shortening_star=star, steps=steps)
+    except DesignError as exc:
+        _fail(str(exc))
+    except ValueError as exc:
+        _fail(f"--end-shortening-star: {exc}")
+    result.save(out)
+    modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({'stable' if m.stable else 'unstable'})"
+                      for m in result.modes)
+    click.echo(f"{result.status}{' (jammed)' if result.jammed else ''}: modes {modes or 'none'}; "
+               f"files in {out}")
+
+
 @main.command("reproduce")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
               default=Path("results"), show_default=True, help="directory for figures and report")

@@ -139,3 +139,43 @@ def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
              "force", "x", "y"]
     columns = list(zip(*rows, strict=True)) if rows else [[] for _ in names]
     return {n: np.array(v, dtype=object) for n, v in zip(names, columns, strict=True)}
+
+
+def landscape_columns(result) -> dict[str, np.ndarray]:
+    """The columns of ``landscape.csv``."""
+    return {
+        "delta_T_star": result.delta_T_star,
+        "F_T_star": result.F_T_star,
+        "U_star": result.U_star,
+        "n_contacts": result.n_contacts,
+        "branch": result.branch,
+    }
+
+
+def landscape_summary(result) -> dict[str, Any]:
+    """The content of ``modes.json``."""
+    return {
+        "software": {"name": "scaledskin", "version": __version__},
+        "design": result.design.to_dict(),
+        "study": {"kind": "landscape", "end_shortening_star": result.end_shortening_star,
+                  "settings": vars(result.settings)},
+        "U0": result.U0,
+        "status": result.status,
+        "message": result.message,
+        "jammed": result.jammed,
+        "bifurcations": [{"delta_T_star": b} for b in result.bifurcations],
+        "modes": [m.to_dict() for m in result.modes],
+    }
+
+
+def save_landscape(result, directory: Path) -> Path:
+    """Write every file of a landscape study into ``directory`` (created if needed)."""
+    from . import plot
+
+    directory.mkdir(parents=True, exist_ok=True)
+    write_csv(directory / "landscape.csv", landscape_columns(result))
+    write_json(directory / "modes.json", landscape_summary(result))
+    if len(result.delta_T_star):
+        plot.landscape_curves([result], directory / "landscape.png")
+        plot.mode_shapes(result, directory / "shapes.png")
+    return directory

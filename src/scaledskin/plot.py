@@ -105,3 +105,47 @@ def shapes(result: CompressionResult, path: Path, count: int = 5) -> Path:
     ax.legend(fontsize=7, loc="best")
     ax.set_title("deformed shapes")
     return _save(fig, path)
+
+
+def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
+    """``U*`` and ``F_T*`` against ``delta_T*`` (the paper's figures 5-7, 9, 10), modes
+    marked: filled for stable, open for unstable."""
+    fig, (ax_u, ax_f) = plt.subplots(2, 1, figsize=(6, 6.4), sharex=True)
+    for k, result in enumerate(results):
+        label = labels[k] if labels else (result.design.name or "design")
+        line, = ax_u.plot(result.delta_T_star, result.U_star, "-", lw=1.5,
+                          label=label + (" (jammed)" if result.jammed else ""))
+        ax_f.plot(result.delta_T_star, result.F_T_star, "-", lw=1.5, color=line.get_color())
+        for mode in result.modes:
+            face = line.get_color() if mode.stable else "white"
+            ax_u.plot(mode.delta_T_star, mode.U_star, "o", mec=line.get_color(), mfc=face, ms=6)
+            ax_f.plot(mode.delta_T_star, 0.0, "o", mec=line.get_color(), mfc=face, ms=6)
+    ax_f.axhline(0.0, color="0.5", lw=0.7)
+    ax_u.set_ylabel(r"$U^* = U / U_0$")
+    ax_f.set_ylabel(r"$F_T^* = F_T L_m^2 / EI$")
+    ax_f.set_xlabel(r"$\delta_T^* = \delta_T / L_m$")
+    finite = np.concatenate([r.F_T_star for r in results])
+    span = np.percentile(np.abs(finite), 90) if len(finite) else 1.0
+    ax_f.set_ylim(-1.5 * span, 1.5 * span)
+    ax_u.legend(fontsize=8)
+    ax_u.set_title(title or "energy landscape (filled: stable mode, open: unstable)")
+    for ax in (ax_u, ax_f):
+        ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def mode_shapes(result, path: Path) -> Path:
+    """The shape at each mode found along the probe."""
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    n = result.model.n_dof
+    colors = plt.cm.tab10(np.arange(max(1, len(result.modes))))
+    for color, mode in zip(colors, result.modes, strict=False):
+        i = int(np.argmin(np.abs(result.delta_T_star - mode.delta_T_star)))
+        draw_state(ax, result.model, result.states[i][:n], color=color,
+                   contacts=result.contacts[i],
+                   label=f"{mode.kind} at {mode.delta_T_star:+.3f} "
+                         f"({'stable' if mode.stable else 'unstable'})")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7)
+    ax.set_title("modes along the probe")
+    return _save(fig, path)

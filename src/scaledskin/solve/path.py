@@ -84,9 +84,14 @@ def _leave_unstable(problem, result, settings):
 
 
 def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
-                settings: SolverSettings, progress: Callable | None = None) -> PathResult:
+                settings: SolverSettings, progress: Callable | None = None,
+                stop: Callable | None = None) -> PathResult:
     """Follow the equilibrium path through the parameter values ``targets`` (increasing or
-    decreasing), recording every converged state (sub-steps included)."""
+    decreasing), recording every converged state (sub-steps included).
+
+    ``stop(point)``, if given, may return a status (e.g. ``"jammed"``) that ends the path
+    after that point.
+    """
     first = _solve(problem, q_start, targets[0], settings)
     if not first.converged:
         return PathResult((), "diverged", f"no equilibrium at the start t = {targets[0]:.6g}")
@@ -123,6 +128,10 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
                 velocity = np.zeros_like(velocity)  # the secant across a switch overshoots
             points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,
                                     stable))
+            verdict = stop(points[-1]) if stop is not None else None
+            if verdict:
+                return PathResult(tuple(points), verdict, f"{verdict} at t = {t:.6g}", cuts,
+                                  tuple(bifurcations))
             if consecutive == 0:
                 h = np.sign(nominal) * min(2.0 * abs(h), abs(nominal))
             consecutive = 0

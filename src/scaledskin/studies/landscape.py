@@ -1,0 +1,266 @@
+"""Energy landscape (SPEC 3.3): a transverse probe at the mid-point of a buckled strip.
+
+``landscape(design)`` compresses the design to ``delta_L* = end_shortening_star`` (mode I
+on the side its imperfection chooses), then prescribes the transverse displacement
+``delta_T`` of the membrane's mid-point (a material point at ``s = L_m / 2``, in a free
+segment or inside a rigid body) and sweeps it across to the mirrored mode I and beyond,
+and outward from the start. The probe is a stiff spring from the mid-point to a prescribed
+ghost DOF ``p``: ``U_probe = k/2 (y_mid(q) - p)^2``, so ``F_T = k (p - y_mid)`` is the
+force on the strip and ``delta_T`` the mid-point's actual displacement (the spring's
+stretch, ``F_T / k``, is below 1e-6 ``L_m``). Along the path the constrained tangent is
+factorised at every state and the follower leaves a branch that lost stability (the C to S
+bifurcation), recording where.
+
+Zeros of ``F_T`` are equilibria of the free system (modes); each is re-converged without
+the probe and judged stable from the free tangent, cross-checked with the sign of
+``dF_T / d delta_T``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..design import Design
+from ..model.assembly import Model
+from ..model.energy import Evaluation, evaluate
+from ..solve.newton import SolverSettings, factorize, newton
+from ..solve.path import Problem, follow_path
+from .compression import compress, compression_problem
+from .observables import classify_mode
+
+__all__ = ["LandscapeResult", "Mode", "landscape"]
+
+#: probe spring stiffness, in units of E A / L_m
+PROBE_STIFFNESS = 1e5
+#: |F_T*| beyond which the probe is judged jammed (contact forces growing without bound)
+JAM_FORCE_STAR = 2e3
+
+
+def _probe_terms(model: Model, q: np.ndarray, stiffness: float):
+    """Mid-point height, its gradient (3,) and Hessian (3, 3) on the mid-point's DOFs."""
+    mid = model.midpoint
+    theta = q[mid.dofs[2]]
+    ox, oy = mid.offset
+    c, s = np.cos(theta), np.sin(theta)
+    y = q[mid.dofs[1]] + s * ox + c * oy
+    dy = np.array([0.0, 1.0, c * ox - s * oy])
+    d2y = np.zeros((3, 3))
+    d2y[2, 2] = -s * ox - c * oy
+    return y, dy, d2y
+
+
+def probe_problem(model: Model, end_shortening: float) -> Problem:
+    """The compressed model with the mid-point probe; DOF ``n_dof`` is the probe ghost."""
+    n = model.n_dof
+    k = PROBE_STIFFNESS * model.design.membrane.axial_stiffness / model.design.membrane.length
+    base = compression_problem(model)
+    dofs = model.midpoint.dofs
+
+    def evaluate_probed(q_ext: np.ndarray, with_hessian: bool = True) -> Evaluation:
+        ev = evaluate(model, q_ext[:n], with_hessian)
+        y, dy, d2y = _probe_terms(model, q_ext[:n], k)
+        stretch = y - q_ext[n]
+        gradient = np.append(ev.gradient, -k * stretch)
+        gradient[dofs] += k * stretch * dy
+        hessian = None
+        if with_hessian:
+            hessian = np.zeros((n + 1, n + 1))
+            hessian[:n, :n] = ev.hessian
+            block = np.append(dofs, n)
+            grad_y = np.append(dy, -1.0)
+            hessian[np.ix_(block, block)] += k * np.outer(grad_y, grad_y)
+            hessian[np.ix_(dofs, dofs)] += k * stretch * d2y
+        return replace(ev, energy=ev.energy + 0.5 * k * stretch**2, gradient=gradient,
+                       hessian=hessian)
+
+    def prescribe(q_ext: np.ndarray, t: float) -> np.ndarray:
+        out = np.append(base.prescribe(q_ext[:n], end_shortening), t)
+        return out
+
+    return Problem(evaluate=evaluate_probed, prescribe=prescribe, free=model.free_dofs,
+                   scale=np.append(model.dof_scale, model.design.membrane.length),
+                   energy_scale=model.energy_scale, bias=None)
+
+
+@dataclass(frozen=True)
+class Mode:
+    """An equilibrium of the free system met along the probe path."""
+
+    kind: str | None
+    delta_T_star: float
+    U_star: float
+    stable: bool
+    stable_from_slope: bool
+    lowest_eigenvalue: float
+    barriers: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "delta_T_star": self.delta_T_star, "U_star": self.U_star,
+                "stable": self.stable, "stable_from_slope": self.stable_from_slope,
+                "lowest_eigenvalue_scaled": self.lowest_eigenvalue,
+                "barriers": self.barriers}
+
+
+@dataclass(frozen=True)
+class LandscapeResult:
+    """The probe path (sorted by ``delta_T*``), its modes, bifurcations and verdicts."""
+
+    design: Design
+    model: Model = field(repr=False)
+    end_shortening_star: float
+    delta_T_star: np.ndarray
+    F_T_star: np.ndarray
+    U_star: np.ndarray
+    n_contacts: np.ndarray
+    branch: np.ndarray
+    states: tuple = field(repr=False)
+    contacts: tuple = field(repr=False)
+    modes: tuple[Mode, ...]
+    bifurcations: tuple[float, ...]
+    jammed: bool
+    status: str
+    message: str
+    U0: float
+    settings: SolverSettings = SolverSettings()
+    version: str = __version__
+
+    def save(self, directory: str | Path) -> Path:
+        """Write ``landscape.csv``, ``modes.json``, ``landscape.png``, ``shapes.png``."""
+        from ..io import save_landscape
+
+        return save_landscape(self, Path(directory))
+
+
+def _bare(design: Design) -> Design:
+    return design.model_copy(update={"scales": (), "bond": None, "name": "bare"})
+
+
+def _mode_at(model, problem, q_ext, settings) -> tuple[bool, float, np.ndarray]:
+    """Re-converge a probe state without the probe; stability from the free tangent."""
+    n = model.n_dof
+    free_problem = compression_problem(model)
+    plain = replace(settings, stability_check=False)
+    result = newton(free_problem.evaluate, q_ext[:n], model.free_dofs, model.dof_scale,
+                    model.energy_scale, plain)
+    h = result.evaluation.hessian[np.ix_(model.free_dofs, model.free_dofs)]
+    s = model.dof_scale[model.free_dofs]
+    scaled = h * s[:, None] * s[None, :] / model.energy_scale
+    lowest = float(np.linalg.eigvalsh(scaled)[0])
+    return factorize(h) is not None and result.converged, lowest, result.q
+
+
+def _find_modes(model, problem, t_star, f_star, u_star, states, settings) -> list[Mode]:
+    modes = []
+    a, b = f_star[:-1], f_star[1:]
+    for i in np.flatnonzero(((a < 0) & (b >= 0)) | ((a > 0) & (b <= 0))):
+        w = f_star[i] / (f_star[i] - f_star[i + 1])
+        slope = (f_star[i + 1] - f_star[i]) / (t_star[i + 1] - t_star[i])
+        nearest = states[i if w < 0.5 else i + 1]
+        stable, lowest, q_free = _mode_at(model, problem, nearest, settings)
+        modes.append(Mode(classify_mode(model, q_free), float(t_star[i] + w * (t_star[i + 1]
+                          - t_star[i])), float(u_star[i] + w * (u_star[i + 1] - u_star[i])),
+                          stable, bool(slope > 0), lowest))
+    return _with_barriers(modes, t_star, u_star)
+
+
+def _with_barriers(modes, t_star, u_star) -> list[Mode]:
+    out = []
+    for k, mode in enumerate(modes):
+        barriers = {}
+        for side, other in (("left", k - 1), ("right", k + 1)):
+            if 0 <= other < len(modes):
+                lo, hi = sorted((mode.delta_T_star, modes[other].delta_T_star))
+                between = u_star[(t_star >= lo) & (t_star <= hi)]
+                peak = max(between.max(initial=-np.inf), modes[other].U_star)
+                barriers[side] = float(peak - mode.U_star)
+        out.append(replace(mode, barriers=barriers))
+    return out
+
+
+def _sweep(problem, q_start, start, stop, steps, settings, jam_force):
+    targets = np.linspace(start, stop, steps + 1)
+    n = len(q_start) - 1
+
+    def jammed(point):
+        return "jammed" if abs(point.evaluation.gradient[n]) > jam_force else None
+
+    return follow_path(problem, q_start, targets, settings, stop=jammed)
+
+
+def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
+              reach: float = 1.4, settings: SolverSettings | None = None,
+              progress=None) -> LandscapeResult:
+    """Probe the energy landscape of a design at ``delta_L* = end_shortening_star``.
+
+    Parameters
+    ----------
+    design : Design
+    end_shortening_star : float
+        ``delta_L / L_m`` held during the probe.
+    steps : int
+        Probe steps across the whole sweep (split over the two directions).
+    reach : float
+        The sweep runs from the start mode I ``delta_T0`` to ``-reach delta_T0`` and out to
+        ``reach delta_T0``.
+    """
+    if not 0 < end_shortening_star < 0.5:
+        raise ValueError(f"end_shortening_star = {end_shortening_star!r} must lie in (0, 0.5)")
+    settings = settings or SolverSettings()
+    length = design.membrane.length
+    delta_l = end_shortening_star * length
+    start = compress(design, to=delta_l, steps=max(20, int(200 * end_shortening_star)),
+                     settings=settings)
+    bare = compress(_bare(design), to=delta_l, steps=max(20, int(200 * end_shortening_star)),
+                    settings=settings)
+    model = start.model
+    problem = probe_problem(model, delta_l)
+    y0 = model.midpoint.position(model.q_ref)[1]
+    t0 = float(start.mid_deflection[-1])
+    q0 = np.append(start.states[-1], y0 + t0)
+    jam_force = JAM_FORCE_STAR * design.membrane.bending_stiffness / length**2
+    across = _sweep(problem, q0, y0 + t0, y0 - reach * t0,
+                    int(steps * (1 + reach) / (2 * reach)), settings, jam_force)
+    outward = _sweep(problem, q0, y0 + t0, y0 + reach * t0,
+                     max(4, int(steps * (reach - 1) / (2 * reach))), settings, jam_force)
+    if progress is not None:
+        progress(1)
+    return _assemble(design, model, problem, start, bare, across, outward, y0, settings,
+                     end_shortening_star)
+
+
+def _assemble(design, model, problem, start, bare, across, outward, y0, settings, star):
+    membrane = design.membrane
+    n = model.n_dof
+    points = list(reversed(outward.points[1:])) + list(across.points)
+    branch = np.array([0] * (len(outward.points) - 1) + [1] * len(across.points))
+    y = np.array([model.midpoint.position(p.q[:n])[1] for p in points])
+    f_t = np.array([p.evaluation.gradient[n] for p in points])
+    u = np.array([p.evaluation.energy - 0.5 * (p.evaluation.gradient[n]) ** 2 / (
+        PROBE_STIFFNESS * membrane.axial_stiffness / membrane.length) for p in points])
+    u0 = float(bare.energy[-1])
+    order = np.argsort(y, kind="stable")
+    t_star = (y[order] - y0) / membrane.length
+    f_star = f_t[order] * membrane.length**2 / membrane.bending_stiffness
+    u_star = u[order] / u0
+    states = tuple(points[i].q for i in order)
+    jammed = "jammed" in (across.status, outward.status) or "diverged" in (
+        across.status, outward.status)
+    modes = _find_modes(model, problem, t_star, f_star, u_star, states, settings)
+    sign = 1.0 / membrane.length
+    bifurcations = tuple(sorted((b - y0) * sign
+                                for b in across.bifurcations + outward.bifurcations))
+    status = "converged" if across.status == outward.status == "converged" else "stopped"
+    message = "; ".join(m for m in (across.message, outward.message) if m)
+    return LandscapeResult(
+        design=design, model=model, end_shortening_star=star, delta_T_star=t_star,
+        F_T_star=f_star, U_star=u_star,
+        n_contacts=np.array([len(points[i].evaluation.contacts) for i in order]),
+        branch=branch[order], states=states,
+        contacts=tuple(points[i].evaluation.contacts for i in order), modes=tuple(modes),
+        bifurcations=bifurcations, jammed=jammed, status=status, message=message, U0=u0,
+        settings=settings,
+    )
