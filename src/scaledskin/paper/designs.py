@@ -26,3 +26,21 @@ def paper_experiment(curvature_star: float = 1e-4, face: str = "top") -> Design:
                     "contact_modulus": CONTACT_MODULUS}],
         "imperfection": {"curvature_star": curvature_star},
     })
+
+
+def normalised(count: int, thickness_star: float, *, gap_star: float | None = None,
+               length_star: float | None = None, face: str = "top",
+               curvature_star: float = 1e-4, name: str | None = None) -> Design:
+    """A uniform design of the normalised studies on the paper's strip (t_m / L_m = 0.028,
+    E_ct / E = 3000 / 4.5): ``t / L_m``, and ``d / L_m`` or ``L / L_m`` (the other follows
+    from ``N_s L + (N_s + 1) d = L_m``)."""
+    length = PAPER_MEMBRANE["length"]
+    if gap_star is None:
+        gap_star = (1.0 - count * length_star) / (count + 1)
+    return design_from_dict({
+        "membrane": dict(PAPER_MEMBRANE),
+        "name": name or f"{face}, N_s={count}, t*={thickness_star:g}, d*={gap_star:.4g}",
+        "scales": [{"face": face, "count": count, "thickness": thickness_star * length,
+                    "gap": gap_star * length, "contact_modulus": CONTACT_MODULUS}],
+        "imperfection": {"curvature_star": curvature_star},
+    })

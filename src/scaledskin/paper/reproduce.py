@@ -7,43 +7,16 @@ writes ``report.md``.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
-from dataclasses import dataclass
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from .. import __version__
-from ..studies.compression import compress
-from .designs import bare_strip
+from .figures import FIGURES as STUDIES
+from .findings import Finding
 
 __all__ = ["Finding", "STUDIES", "reproduce"]
-
-
-@dataclass(frozen=True)
-class Finding:
-    """One row of the report: SPEC's number, the paper's statement, the tool's result."""
-
-    key: str
-    what: str
-    paper: str
-    tool: str
-    agreed: bool
-    reason: str = ""
-
-
-def fig2b(out: Path) -> list[Finding]:
-    """Figure 2b: force against end shortening of the bare strip, and P1."""
-    design = bare_strip()
-    result = compress(design, to=0.2 * design.membrane.length, steps=100)
-    result.save(out / "fig2b_bare_compression")
-    euler = design.membrane.euler_load
-    f_cr = result.critical_force
-    ok = f_cr is not None and abs(f_cr / euler - 1) < 0.01
-    return [Finding("P1", "bare strip critical force F_cr (N)",
-                    f"4 pi^2 EI / L_m^2 = {euler:.3f}", f"{f_cr:.4f} ({f_cr / euler - 1:+.2%})",
-                    ok, "" if ok else "knee of the computed curve differs by more than 1 %")]
-
-
-STUDIES: dict[str, Callable[[Path], list[Finding]]] = {"fig2b": fig2b}
 
 
 def write_report(out: Path, findings: list[Finding]) -> Path:
@@ -66,16 +39,20 @@ def write_report(out: Path, findings: list[Finding]) -> Path:
 
 
 def reproduce(out: str | Path, only: list[str] | None = None,
-              progress: Callable[[str], None] | None = None) -> list[Finding]:
+              progress: Callable[[str], None] | None = None,
+              workers: int = max(1, os.cpu_count() or 1)) -> list[Finding]:
     """Run the paper's studies (all, or those named in ``only``) into ``out``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    findings: list[Finding] = []
-    for name, study in STUDIES.items():
-        if only and name not in only:
-            continue
-        findings.extend(study(out))
-        if progress is not None:
-            progress(name)
+    names = [name for name in STUDIES if not only or name in only]
+    results: dict[str, list[Finding]] = {}
+    # each study is a pure function of its designs: run them side by side, one per core
+    with ProcessPoolExecutor(max_workers=min(workers, len(names)) or 1) as pool:
+        futures = {pool.submit(STUDIES[name], out): name for name in names}
+        for future in as_completed(futures):
+            results[futures[future]] = future.result()
+            if progress is not None:
+                progress(futures[future])
+    findings = [f for name in names for f in results[name]]
     write_report(out, findings)
     return findings

@@ -27,7 +27,7 @@ from .. import __version__
 from ..design import Design
 from ..model.assembly import Model
 from ..model.energy import Evaluation, evaluate
-from ..solve.newton import SolverSettings, factorize, newton
+from ..solve.newton import SolverSettings, factorize
 from ..solve.path import Problem, follow_path
 from .compression import compress, compression_problem
 from .observables import classify_mode
@@ -139,29 +139,31 @@ def _bare(design: Design) -> Design:
     return design.model_copy(update={"scales": (), "bond": None, "name": "bare"})
 
 
-def _mode_at(model, problem, q_ext, settings) -> tuple[bool, float, np.ndarray]:
-    """Re-converge a probe state without the probe; stability from the free tangent."""
-    n = model.n_dof
-    free_problem = compression_problem(model)
-    plain = replace(settings, stability_check=False)
-    result = newton(free_problem.evaluate, q_ext[:n], model.free_dofs, model.dof_scale,
-                    model.energy_scale, plain)
-    h = result.evaluation.hessian[np.ix_(model.free_dofs, model.free_dofs)]
-    s = model.dof_scale[model.free_dofs]
-    scaled = h * s[:, None] * s[None, :] / model.energy_scale
-    lowest = float(np.linalg.eigvalsh(scaled)[0])
-    return factorize(h) is not None and result.converged, lowest, result.q
+def _mode_at(model, q: np.ndarray) -> tuple[bool, float]:
+    """Stability of the free system (no probe) at a mode: is its tangent positive definite?
+
+    ``q`` is the probe state nearest the zero of ``F_T``: an equilibrium of the free system
+    to the order of the step (re-converging without the probe would slide off an unstable
+    mode, or lose grazing contacts). Returns the verdict and the lowest eigenvalue of the
+    scaled tangent.
+    """
+    ev = evaluate(model, q, True)
+    free = model.free_dofs
+    h = ev.hessian[np.ix_(free, free)]
+    s = model.dof_scale[free]
+    lowest = float(np.linalg.eigvalsh(h * s[:, None] * s[None, :] / model.energy_scale)[0])
+    return factorize(h) is not None, lowest
 
 
-def _find_modes(model, problem, t_star, f_star, u_star, states, settings) -> list[Mode]:
+def _find_modes(model, t_star, f_star, u_star, states) -> list[Mode]:
     modes = []
     a, b = f_star[:-1], f_star[1:]
     for i in np.flatnonzero(((a < 0) & (b >= 0)) | ((a > 0) & (b <= 0))):
         w = f_star[i] / (f_star[i] - f_star[i + 1])
         slope = (f_star[i + 1] - f_star[i]) / (t_star[i + 1] - t_star[i])
-        nearest = states[i if w < 0.5 else i + 1]
-        stable, lowest, q_free = _mode_at(model, problem, nearest, settings)
-        modes.append(Mode(classify_mode(model, q_free), float(t_star[i] + w * (t_star[i + 1]
+        q_mode = states[i if w < 0.5 else i + 1][:model.n_dof]
+        stable, lowest = _mode_at(model, q_mode)
+        modes.append(Mode(classify_mode(model, q_mode), float(t_star[i] + w * (t_star[i + 1]
                           - t_star[i])), float(u_star[i] + w * (u_star[i + 1] - u_star[i])),
                           stable, bool(slope > 0), lowest))
     return _with_barriers(modes, t_star, u_star)
@@ -228,11 +230,11 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
                      max(4, int(steps * (reach - 1) / (2 * reach))), settings, jam_force)
     if progress is not None:
         progress(1)
-    return _assemble(design, model, problem, start, bare, across, outward, y0, settings,
+    return _assemble(design, model, start, bare, across, outward, y0, settings,
                      end_shortening_star)
 
 
-def _assemble(design, model, problem, start, bare, across, outward, y0, settings, star):
+def _assemble(design, model, start, bare, across, outward, y0, settings, star):
     membrane = design.membrane
     n = model.n_dof
     points = list(reversed(outward.points[1:])) + list(across.points)
@@ -247,9 +249,11 @@ def _assemble(design, model, problem, start, bare, across, outward, y0, settings
     f_star = f_t[order] * membrane.length**2 / membrane.bending_stiffness
     u_star = u[order] / u0
     states = tuple(points[i].q for i in order)
-    jammed = "jammed" in (across.status, outward.status) or "diverged" in (
-        across.status, outward.status)
-    modes = _find_modes(model, problem, t_star, f_star, u_star, states, settings)
+    # jammed: the probe could not carry the strip across to the mirrored mode I
+    reached = (across.points[-1].t - y0) / membrane.length if across.points else 0.0
+    start_star = (start.mid_deflection[-1]) / membrane.length
+    jammed = across.status != "converged" and reached * np.sign(start_star) > -abs(start_star)
+    modes = _find_modes(model, t_star, f_star, u_star, states)
     sign = 1.0 / membrane.length
     bifurcations = tuple(sorted((b - y0) * sign
                                 for b in across.bifurcations + outward.bifurcations))

@@ -1,0 +1,199 @@
+"""One function per figure of the paper: run the studies, write the figure and its data,
+return the findings (SPEC.md P1-P11) with the tool's own numbers."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..plot import landscape_curves
+from ..solve.newton import SolverSettings
+from ..studies.compression import compress
+from ..studies.landscape import LandscapeResult, landscape
+from .designs import bare_strip, normalised, paper_experiment
+from .findings import Finding
+
+__all__ = ["FIGURES"]
+
+STEPS = 120  # probe steps per landscape (resolution 0.0045 in delta_T*)
+JAM_STEPS = 60  # for the one-face studies, where several designs jam
+#: landscapes give up sooner than compressions: a probe that keeps failing is jammed
+PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
+
+
+def _landscapes(out: Path, name: str, designs: dict, title: str,
+                steps: int = STEPS) -> dict[str, LandscapeResult]:
+    results = {}
+    for label, design in designs.items():
+        result = landscape(design, 0.1, steps=steps, settings=PROBE_SETTINGS)
+        result.save(out / name / label.replace(" ", "_").replace("/", "_").replace("=", ""))
+        results[label] = result
+    landscape_curves(list(results.values()), out / f"{name}.png", labels=list(results),
+                     title=title)
+    return results
+
+
+def _mode(result: LandscapeResult, kind: str, near: float = 0.0):
+    candidates = [m for m in result.modes if m.kind == kind]
+    return min(candidates, key=lambda m: abs(m.delta_T_star - near)) if candidates else None
+
+
+def _describe(result: LandscapeResult) -> str:
+    return ", ".join(f"{m.kind} {m.delta_T_star:+.3f} {'stable' if m.stable else 'unstable'}"
+                     for m in result.modes)
+
+
+def _ii_stability(result: LandscapeResult) -> float | None:
+    """Smallest energy barrier around a stable mode II near delta_T* = 0; negative (minus
+    the depth below its neighbours) or None when II is unstable or absent."""
+    mode = _mode(result, "II")
+    if mode is None or result.jammed:
+        return None
+    return min(mode.barriers.values()) if mode.stable and mode.barriers else -1.0
+
+
+def fig2b(out: Path) -> list[Finding]:
+    """Figure 2b: force against end shortening of the bare strip (P1)."""
+    design = bare_strip()
+    result = compress(design, to=0.2 * design.membrane.length, steps=100)
+    result.save(out / "fig2b_bare_compression")
+    euler, f_cr = design.membrane.euler_load, result.critical_force
+    ok = f_cr is not None and abs(f_cr / euler - 1) < 0.01
+    return [Finding("P1", "bare strip critical force F_cr (N)",
+                    f"4 pi^2 EI / L_m^2 = {euler:.3f}", f"{f_cr:.4f} ({f_cr / euler - 1:+.2%})",
+                    ok, "" if ok else "knee of the computed curve differs by more than 1 %")]
+
+
+def fig4(out: Path) -> list[Finding]:
+    """Figures 4c, 4d: the scaled strip in modes Ie and Ii (P2-P4)."""
+    bare = compress(bare_strip(), to=6.0, steps=120)
+    runs = {}
+    for mode, sign in (("Ie", 1.0), ("Ii", -1.0)):
+        runs[mode] = compress(paper_experiment(curvature_star=sign * 1e-4), to=6.0, steps=120)
+        runs[mode].save(out / f"fig4_{mode}", profile_at=6.0)
+    ratio = runs["Ie"].critical_force / bare.critical_force
+    ii, ie = runs["Ii"], runs["Ie"]
+    first, closed = ii.first_contact_delta_L, ii.all_closed_delta_L
+    onsets = (first is not None and closed is not None and abs(first - 1.2) < 0.2
+              and abs(closed - 4.2) < 0.5 and ie.n_contacts.max() == 0)
+    k_ii = ii.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
+    k_ie = ie.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
+    uniform = bool(np.all(k_ii > 0) and k_ii.max() / k_ii.min() < 2)
+    localised = bool(np.sign(k_ie.min()) != np.sign(k_ie.max()))
+    rigid = "rigid bonded segments: only 3.5 mm of membrane bends (docs/validation.md)"
+    return [
+        Finding("P2", "critical force, scaled / bare", "about 3", f"{ratio:.1f}",
+                abs(ratio / 3 - 1) < 0.3, rigid),
+        Finding("P3", "mode Ii first contact / all gaps closed (mm)", "1.2 / 4.2",
+                f"{first} / {closed}; Ie: "
+                f"{'no contact' if ie.n_contacts.max() == 0 else 'contact'}",
+                onsets, "the gaps close at a hinge rotation d/(t_m/2 + t); the rigid-link chain "
+                "reaches it earlier (docs/validation.md)"),
+        Finding("P4", "curvature at delta_L = 6 mm", "Ii near-uniform, Ie localised",
+                f"Ii gaps {np.round(k_ii, 3).tolist()}; Ie {np.round(k_ie, 3).tolist()} (1/mm)",
+                uniform and localised),
+    ]
+
+
+def fig5(out: Path) -> list[Finding]:
+    """Figure 5: the bare strip's landscape (P5, P6)."""
+    result = _landscapes(out, "fig5", {"bare": bare_strip()}, "bare membrane")["bare"]
+    mode_i = [m for m in result.modes if m.kind == "I"]
+    mode_ii = _mode(result, "II")
+    t_i = max(abs(m.delta_T_star) for m in mode_i) if mode_i else float("nan")
+    bif = min((abs(b) for b in result.bifurcations), default=float("nan"))
+    p6 = (len(mode_i) == 2 and all(m.stable for m in mode_i) and mode_ii is not None
+          and not mode_ii.stable and abs(mode_ii.delta_T_star) < 1e-3)
+    return [
+        Finding("P5", "bare: mode I delta_T*; C-to-S bifurcation", "-0.19; -0.18",
+                f"{-t_i:.3f}; {-bif:.3f}", abs(t_i - 0.19) < 0.01 and abs(bif - 0.18) < 0.01),
+        Finding("P6", "bare landscape", "two stable mirrored I, unstable II at 0",
+                _describe(result), p6),
+    ]
+
+
+def fig6(out: Path) -> list[Finding]:
+    """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
+    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15) for n in (3, 5, 6)}
+    results = _landscapes(out, "fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
+    parts, ok = [], True
+    for label, r in results.items():
+        ie, ii, two = _mode(r, "Ie", 0.2), _mode(r, "Ii", -0.2), _mode(r, "II")
+        touches = int(r.n_contacts.max())
+        parts.append(f"{label}: contacts {touches}, " + (
+            "jammed" if r.jammed else
+            f"II {'stable' if two and two.stable else 'unstable'} at "
+            f"{two.delta_T_star:+.3f}" if two else "no II")
+            + (f", U*(Ie) {ie.U_star:.2f} vs U*(Ii) {ii.U_star:.2f}" if ie and ii else ""))
+        if label == "N_s=3":
+            ok &= touches == 0
+    return [Finding("P7", "one face, N_s = 3, 5, 6", "3: no contact; 5, 6: intrados energy "
+                    "rises, II shifts toward it, unstable, Ie lower than Ii", "; ".join(parts),
+                    ok and not any(r.jammed for r in results.values()),
+                    "where the probe jams, the rigid segments make the intrados side far "
+                    "stiffer than the paper's (see P2)")]
+
+
+def fig7(out: Path) -> list[Finding]:
+    """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
+    t/L_m = 0.05, N_s varied (P8)."""
+    _landscapes(out, "fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05)
+                               for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
+                JAM_STEPS)
+    results = _landscapes(out, "fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01)
+                                         for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05",
+                          JAM_STEPS)
+    jammed = [label for label, r in results.items() if r.jammed]
+    return [Finding("P8", "one face, d* = 0.01, many short scales", "the stiffest design jams "
+                    "around Ie", f"jammed: {', '.join(jammed) or 'none'}",
+                    "N_s=9" in jammed, "" if len(jammed) == 1 else "the rigid-segment model "
+                    "jams the less stiff designs too (see P2)")]
+
+
+def fig9(out: Path) -> list[Finding]:
+    """Figure 9: t/L_m = 0.04, d/L_m = 0.05, N_s = 3 on (a) one face each, (b) both (P9)."""
+    _landscapes(out, "fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face)
+                               for face in ("top", "bottom")}, "one face each")
+    r = _landscapes(out, "fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both")},
+                    "both faces")["both"]
+    two = _mode(r, "II")
+    ones = [m for m in r.modes if m.kind == "I" and abs(m.delta_T_star) > 0.12]
+    ok = bool(two and two.stable and two.stable_from_slope and ones
+              and all(m.stable for m in ones))
+    return [Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3", "stable II, both I stable",
+                    _describe(r), ok, "" if ok else "see the landscape: the verdicts come from "
+                    "the free tangent at the probe state nearest each zero of F_T*")]
+
+
+def fig10(out: Path) -> list[Finding]:
+    """Figure 10: both faces, (a) t varied, (b) d varied, (c) N_s varied (P10, P11)."""
+    a = _landscapes(out, "fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both")
+                                    for t in (0.02, 0.04, 0.06, 0.09)}, "both faces, d*=0.05")
+    b = _landscapes(out, "fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both")
+                                    for d in (0.03, 0.05, 0.08)}, "both faces, t*=0.04")
+    c = _landscapes(out, "fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both")
+                                    for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04")
+
+    def show(results):
+        return "; ".join(f"{k}: " + ("jammed" if r.jammed else
+                         f"{s:.2f}" if (s := _ii_stability(r)) is not None else "no II")
+                         for k, r in results.items())
+
+    stab = {k: _ii_stability(r) for k, r in a.items()}
+    rising = (stab["t*=0.04"] or -1) > 0 and (stab["t*=0.06"] or -1) >= (stab["t*=0.04"] or -1)
+    lost = (stab["t*=0.09"] or -1) < 0
+    vary_b = len({(s or -1) > 0 for s in map(_ii_stability, b.values())}) > 1
+    vary_c = len({(s or -1) > 0 for s in map(_ii_stability, c.values())}) > 1
+    return [
+        Finding("P10", "both faces, t* rising: II barrier", "rises to t* = 0.06, lost at 0.09",
+                show(a), rising and lost, "" if rising and lost else
+                "thicker two-faced scales lock the probe before it reaches II: with rigid "
+                "bonded segments the closing gaps jam far earlier than in the paper (see P2)"),
+        Finding("P11", "both faces, gap and count tune II", "II stability tuned by d and N_s",
+                f"d: {show(b)} | N_s: {show(c)}", vary_b or vary_c),
+    ]
+
+
+FIGURES = {"fig2b": fig2b, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7,
+           "fig9": fig9, "fig10": fig10}
