@@ -53,6 +53,16 @@ def _ii_stability(result: LandscapeResult) -> float | None:
     return min(mode.barriers.values()) if mode.stable and mode.barriers else -1.0
 
 
+def _ii_verdict(result: LandscapeResult) -> str:
+    """``jammed``, ``no II``, ``unstable`` or ``stable (barrier B)``."""
+    if result.jammed:
+        return "jammed"
+    barrier = _ii_stability(result)
+    if barrier is None:
+        return "no II"
+    return f"stable (barrier {barrier:.2f} U0)" if barrier > 0 else "unstable"
+
+
 def fig2b(out: Path) -> list[Finding]:
     """Figure 2b: force against end shortening of the bare strip (P1)."""
     design = bare_strip()
@@ -176,9 +186,7 @@ def fig10(out: Path) -> list[Finding]:
                                     for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04")
 
     def show(results):
-        return "; ".join(f"{k}: " + ("jammed" if r.jammed else
-                         f"{s:.2f}" if (s := _ii_stability(r)) is not None else "no II")
-                         for k, r in results.items())
+        return ", ".join(f"{k}: {_ii_verdict(r)}" for k, r in results.items())
 
     stab = {k: _ii_stability(r) for k, r in a.items()}
     rising = (stab["t*=0.04"] or -1) > 0 and (stab["t*=0.06"] or -1) >= (stab["t*=0.04"] or -1)
@@ -191,7 +199,7 @@ def fig10(out: Path) -> list[Finding]:
                 "thicker two-faced scales lock the probe before it reaches II: with rigid "
                 "bonded segments the closing gaps jam far earlier than in the paper (see P2)"),
         Finding("P11", "both faces, gap and count tune II", "II stability tuned by d and N_s",
-                f"d: {show(b)} | N_s: {show(c)}", vary_b or vary_c),
+                f"d: {show(b)}; N_s: {show(c)}", vary_b or vary_c),
     ]
 
 

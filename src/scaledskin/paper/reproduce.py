@@ -32,7 +32,8 @@ def write_report(out: Path, findings: list[Finding]) -> Path:
     ]
     for f in findings:
         verdict = "agreed" if f.agreed else "differs"
-        lines.append(f"| {f.key} | {f.what} | {f.paper} | {f.tool} | {verdict} | {f.reason} |")
+        cells = (f.key, f.what, f.paper, f.tool, verdict, f.reason)
+        lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

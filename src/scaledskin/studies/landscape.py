@@ -27,7 +27,7 @@ from .. import __version__
 from ..design import Design
 from ..model.assembly import Model
 from ..model.energy import Evaluation, evaluate
-from ..solve.newton import SolverSettings, factorize
+from ..solve.newton import SolverSettings, factorize, newton
 from ..solve.path import Problem, follow_path
 from .compression import compress, compression_problem
 from .observables import classify_mode
@@ -139,30 +139,37 @@ def _bare(design: Design) -> Design:
     return design.model_copy(update={"scales": (), "bond": None, "name": "bare"})
 
 
-def _mode_at(model, q: np.ndarray) -> tuple[bool, float]:
-    """Stability of the free system (no probe) at a mode: is its tangent positive definite?
+def _mode_at(model, q: np.ndarray, settings: SolverSettings) -> tuple[bool, float]:
+    """Stability of the free system (no probe) at a mode.
 
-    ``q`` is the probe state nearest the zero of ``F_T``: an equilibrium of the free system
-    to the order of the step (re-converging without the probe would slide off an unstable
-    mode, or lose grazing contacts). Returns the verdict and the lowest eigenvalue of the
-    scaled tangent.
+    From ``q``, the probe state nearest the zero of ``F_T``, the free system descends the
+    energy (:func:`~scaledskin.solve.newton.newton` with the stability check). A stable
+    mode is a local minimum: the descent converges next to it, to a positive definite
+    tangent. From an unstable mode it slides away to another state. Returns the verdict
+    and the lowest eigenvalue of the scaled free tangent at the mode.
     """
-    ev = evaluate(model, q, True)
+    problem = compression_problem(model)
+    result = newton(problem.evaluate, q, model.free_dofs, model.dof_scale,
+                    model.energy_scale, settings)
     free = model.free_dofs
-    h = ev.hessian[np.ix_(free, free)]
+    moved = abs(model.midpoint.position(result.q)[1] - model.midpoint.position(q)[1])
+    stable = bool(result.converged and moved < 0.01 * model.design.membrane.length
+                  and factorize(result.evaluation.hessian[np.ix_(free, free)]) is not None)
+    # the eigenvalue at the mode: where the descent settled if stable, else where it began
+    ev = result.evaluation if stable else evaluate(model, q, True)
     s = model.dof_scale[free]
-    lowest = float(np.linalg.eigvalsh(h * s[:, None] * s[None, :] / model.energy_scale)[0])
-    return factorize(h) is not None, lowest
+    h = ev.hessian[np.ix_(free, free)] * s[:, None] * s[None, :] / model.energy_scale
+    return stable, float(np.linalg.eigvalsh(h)[0])
 
 
-def _find_modes(model, t_star, f_star, u_star, states) -> list[Mode]:
+def _find_modes(model, t_star, f_star, u_star, states, settings) -> list[Mode]:
     modes = []
     a, b = f_star[:-1], f_star[1:]
     for i in np.flatnonzero(((a < 0) & (b >= 0)) | ((a > 0) & (b <= 0))):
         w = f_star[i] / (f_star[i] - f_star[i + 1])
         slope = (f_star[i + 1] - f_star[i]) / (t_star[i + 1] - t_star[i])
         q_mode = states[i if w < 0.5 else i + 1][:model.n_dof]
-        stable, lowest = _mode_at(model, q_mode)
+        stable, lowest = _mode_at(model, q_mode, settings)
         modes.append(Mode(classify_mode(model, q_mode), float(t_star[i] + w * (t_star[i + 1]
                           - t_star[i])), float(u_star[i] + w * (u_star[i + 1] - u_star[i])),
                           stable, bool(slope > 0), lowest))
@@ -253,7 +260,7 @@ def _assemble(design, model, start, bare, across, outward, y0, settings, star):
     reached = (across.points[-1].t - y0) / membrane.length if across.points else 0.0
     start_star = (start.mid_deflection[-1]) / membrane.length
     jammed = across.status != "converged" and reached * np.sign(start_star) > -abs(start_star)
-    modes = _find_modes(model, t_star, f_star, u_star, states)
+    modes = _find_modes(model, t_star, f_star, u_star, states, settings)
     sign = 1.0 / membrane.length
     bifurcations = tuple(sorted((b - y0) * sign
                                 for b in across.bifurcations + outward.bifurcations))
