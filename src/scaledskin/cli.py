@@ -79,7 +79,9 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path) -> 
 
     try:
         design = load_design(design_file)
-        result = landscape(design, end_shortening_star=star, steps=steps)
+        with tqdm(total=steps, desc="landscape", unit="step", leave=False) as bar:
+            result = landscape(design, end_shortening_star=star, steps=steps,
+                               progress=bar.update)
     except DesignError as exc:
         _fail(str(exc))
     except ValueError as exc:

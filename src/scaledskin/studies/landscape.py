@@ -190,14 +190,15 @@ def _with_barriers(modes, t_star, u_star) -> list[Mode]:
     return out
 
 
-def _sweep(problem, q_start, start, stop, steps, settings, jam_force):
+def _sweep(problem, q_start, start, stop, steps, settings, jam_force, progress=None):
     targets = np.linspace(start, stop, steps + 1)
     n = len(q_start) - 1
 
     def jammed(point):
         return "jammed" if abs(point.evaluation.gradient[n]) > jam_force else None
 
-    return follow_path(problem, q_start, targets, settings, stop=jammed)
+    tick = (lambda k: progress(1)) if progress is not None else None
+    return follow_path(problem, q_start, targets, settings, progress=tick, stop=jammed)
 
 
 def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
@@ -215,6 +216,9 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     reach : float
         The sweep runs from the start mode I ``delta_T0`` to ``-reach delta_T0`` and out to
         ``reach delta_T0``.
+    settings : SolverSettings, optional
+    progress : callable, optional
+        Called with 1 after each probe step (about ``steps`` calls in all).
     """
     if not 0 < end_shortening_star < 0.5:
         raise ValueError(f"end_shortening_star = {end_shortening_star!r} must lie in (0, 0.5)")
@@ -232,11 +236,10 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     q0 = np.append(start.states[-1], y0 + t0)
     jam_force = JAM_FORCE_STAR * design.membrane.bending_stiffness / length**2
     across = _sweep(problem, q0, y0 + t0, y0 - reach * t0,
-                    int(steps * (1 + reach) / (2 * reach)), settings, jam_force)
+                    int(steps * (1 + reach) / (2 * reach)), settings, jam_force, progress)
     outward = _sweep(problem, q0, y0 + t0, y0 + reach * t0,
-                     max(4, int(steps * (reach - 1) / (2 * reach))), settings, jam_force)
-    if progress is not None:
-        progress(1)
+                     max(4, int(steps * (reach - 1) / (2 * reach))), settings, jam_force,
+                     progress)
     return _assemble(design, model, start, bare, across, outward, y0, settings,
                      end_shortening_star)
 
