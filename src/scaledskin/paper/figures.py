@@ -8,9 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from ..plot import landscape_curves
-from ..solve.newton import SolverSettings
 from ..studies.compression import compress
-from ..studies.landscape import LandscapeResult, landscape
+from ..studies.landscape import PROBE_SETTINGS, LandscapeResult, landscape
 from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
 
@@ -18,8 +17,6 @@ __all__ = ["FIGURES"]
 
 STEPS = 120  # probe steps per landscape (resolution 0.0045 in delta_T*)
 JAM_STEPS = 60  # for the one-face studies, where several designs jam
-#: landscapes give up sooner than compressions: a probe that keeps failing is jammed
-PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
 def _landscapes(out: Path, name: str, designs: dict, title: str,

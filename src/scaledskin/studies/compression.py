@@ -30,9 +30,10 @@ def compression_problem(model: Model) -> Problem:
     # the imperfection picks the side: past F_cr the near-straight branch bows the other way
     imperfection = np.where(np.arange(model.n_dof) % 3 == 1, model.q_ref, 0.0)
 
+    fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
+
     def prescribe(q: np.ndarray, t: float) -> np.ndarray:
         q = q.copy()
-        fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
         q[fixed] = model.q_ref[fixed]
         q[model.driven_dof] = x_end - t
         return q

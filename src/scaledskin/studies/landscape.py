@@ -38,6 +38,8 @@ __all__ = ["LandscapeResult", "Mode", "landscape"]
 PROBE_STIFFNESS = 1e5
 #: |F_T*| beyond which the probe is judged jammed (contact forces growing without bound)
 JAM_FORCE_STAR = 2e3
+#: default settings of the probe: a probe that keeps failing is jammed, so give up sooner
+PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
 def _probe_terms(model: Model, q: np.ndarray, stiffness: float):
@@ -222,7 +224,7 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     """
     if not 0 < end_shortening_star < 0.5:
         raise ValueError(f"end_shortening_star = {end_shortening_star!r} must lie in (0, 0.5)")
-    settings = settings or SolverSettings()
+    settings = settings or PROBE_SETTINGS
     length = design.membrane.length
     delta_l = end_shortening_star * length
     start = compress(design, to=delta_l, steps=max(20, int(200 * end_shortening_star)),
