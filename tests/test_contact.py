@@ -60,6 +60,7 @@ def hull(points):
     h = MultiPoint(points).convex_hull
     assume(h.geom_type == "Polygon" and h.area > 1e-6)
     poly = np.array(orient(h, 1.0).exterior.coords)[:-1]
+    poly = np.where(np.abs(poly) < 1e-12, 0.0, poly)  # as the comparison flushes them
     assume(np.linalg.norm(np.roll(poly, -1, 0) - poly, axis=1).min() > 1e-6)  # no repeats
     return poly
 
