@@ -57,10 +57,12 @@ point_lists = st.lists(st.tuples(st.floats(-2, 2), st.floats(-2, 2)), min_size=3
 
 def hull(points):
     """CCW convex hull of points as (n, 2), rejecting degenerate hulls."""
+    # flush tiny coordinates first, as the comparison does: flushing a hull's vertices
+    # afterwards can make it non-convex (hypothesis found one with a 1e-163 coordinate)
+    points = np.where(np.abs(np.asarray(points)) < 1e-12, 0.0, np.asarray(points))
     h = MultiPoint(points).convex_hull
     assume(h.geom_type == "Polygon" and h.area > 1e-6)
     poly = np.array(orient(h, 1.0).exterior.coords)[:-1]
-    poly = np.where(np.abs(poly) < 1e-12, 0.0, poly)  # as the comparison flushes them
     assume(np.linalg.norm(np.roll(poly, -1, 0) - poly, axis=1).min() > 1e-6)  # no repeats
     return poly
 
