@@ -1,11 +1,20 @@
 """Shared test configuration: floating-point errors raise, designs of the paper as fixtures."""
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 
 import scaledskin
 
 np.seterr(all="raise")
+
+# CI runs the same hypothesis examples every time (a landing must not hinge on luck);
+# local runs keep exploring new ones
+settings.register_profile("ci", derandomize=True, database=None)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 PAPER_STRIP = {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}
 
