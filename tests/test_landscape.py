@@ -219,3 +219,23 @@ def test_cli_rejects_a_bad_end_shortening(tmp_path):
     assert "--end-shortening-star" in run.stderr
     assert "0.9" in run.stderr and "(0, 0.5)" in run.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_energy_consistency_on_the_stable_mode_two_design():
+    """Fig. 9b (both faces, contacts, three bifurcations): the work of the probe equals the
+    change of U along the whole path. At 120 steps the trapezoid rule misses 1.7 % of the
+    variation across contact onsets and the steep flanks of mode I; at 480 steps the miss
+    is 0.03 %: quadrature error, not an inconsistency of the model."""
+    from scipy.integrate import cumulative_trapezoid
+
+    from scaledskin.paper.designs import normalised
+
+    result = scaledskin.landscape(normalised(3, 0.04, gap_star=0.05, face="both"), 0.1,
+                                  steps=480)
+    m = result.design.membrane
+    force = result.F_T_star * m.bending_stiffness / m.length**2
+    energy = result.U_star * result.U0
+    work = cumulative_trapezoid(force, result.delta_T_star * m.length, initial=0.0)
+    miss = np.abs(work - (energy - energy[0])).max() / (energy.max() - energy.min())
+    assert miss < 5e-3
+    assert not result.jammed and len(result.bifurcations) >= 1
