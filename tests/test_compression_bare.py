@@ -45,6 +45,7 @@ def test_plain_newton_without_the_stability_check_stays_straight():
     plain = scaledskin.compress(design, to=2.0, steps=20,
                                 settings=scaledskin.SolverSettings(stability_check=False))
     assert plain.force.max() > 5 * design.membrane.euler_load
+    assert not np.all(plain.stable)  # the straight states it converged to are unstable
 
 
 def test_work_of_the_end_force_equals_the_stored_energy(bare_run):

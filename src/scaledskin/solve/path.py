@@ -114,7 +114,7 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
                                       f"no convergence near t = {t:.6g} after {consecutive} "
                                       "step cuts", cuts, tuple(bifurcations))
                 continue
-            stable = _is_stable(problem, result) if settings.stability_check else True
+            stable = _is_stable(problem, result)  # reported even when not acted upon
             velocity = (result.q - points[-1].q) / h
             same_contacts = (len(result.evaluation.contacts)
                              == len(points[-1].evaluation.contacts))
@@ -122,7 +122,7 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
                 # the descent already left the lost branch (a contact onset, which also
                 # makes the predicted tangent indefinite, is not a bifurcation)
                 bifurcations.append(float(t))
-            if not stable:
+            if not stable and settings.stability_check:
                 result, stable = _leave_unstable(problem, result, settings)
                 bifurcations.append(float(t))
                 velocity = np.zeros_like(velocity)  # the secant across a switch overshoots
