@@ -113,7 +113,7 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
     fig, (ax_u, ax_f) = plt.subplots(2, 1, figsize=(6, 6.4), sharex=True)
     for k, result in enumerate(results):
         label = labels[k] if labels else (result.design.name or "design")
-        line, = ax_u.plot(result.delta_T_star, result.U_star, "-", lw=1.5,
+        line, = ax_u.plot(result.delta_T_star, result.U_star, "-", lw=1.5, color=f"C{k % 10}",
                           label=label + (" (jammed)" if result.jammed else ""))
         ax_f.plot(result.delta_T_star, result.F_T_star, "-", lw=1.5, color=line.get_color())
         for mode in result.modes:
