@@ -9,7 +9,9 @@ angle ``beta`` and the reference values ``l0``, ``beta0``, the rigid chord rotat
 
 so an initially curved element (nodes on an arc) is stress-free in its reference state. The
 energy is ``EA/(2 l0) u^2 + 2 EI/l0 (th1_l^2 + th1_l th2_l + th2_l^2)``; gradient and Hessian
-are exact (verified against finite differences in the tests).
+are exact (verified against finite differences in the tests). The tangent is assembled as
+``V^T C V`` with ``V`` the four first-derivative rows (chord length, chord angle, the two
+local rotations): one batched product instead of eight outer products.
 """
 
 from __future__ import annotations
@@ -71,27 +73,23 @@ def beam_energy_gradient_hessian(q, l0, beta0, ea, ei):
     m2 = k_b * (t1 + 2.0 * t2)
     energy = 0.5 * k_ax * u**2 + k_b * (t1**2 + t1 * t2 + t2**2)
 
-    zero = np.zeros(n)
-    r = np.stack([-c, -s, zero, c, s, zero], axis=1)  # d l / d q
-    z = np.stack([s, -c, zero, -s, c, zero], axis=1)  # l * d beta / d q
-    dbeta = z / length[:, None]
-    b1 = -dbeta
-    b1[:, 2] += 1.0
-    b2 = -dbeta
-    b2[:, 5] += 1.0
+    # rows of V: r = dl/dq, z = l dbeta/dq, b1 = d th1_l/dq, b2 = d th2_l/dq
+    basis = np.zeros((n, 4, 6))
+    basis[:, 0, 0], basis[:, 0, 1], basis[:, 0, 3], basis[:, 0, 4] = -c, -s, c, s
+    basis[:, 1, 0], basis[:, 1, 1], basis[:, 1, 3], basis[:, 1, 4] = s, -c, -s, c
+    basis[:, 2] = basis[:, 3] = -basis[:, 1] / length[:, None]
+    basis[:, 2, 2] = basis[:, 3, 5] = 1.0
+    forces = np.zeros((n, 1, 4))
+    forces[:, 0, 0], forces[:, 0, 2], forces[:, 0, 3] = axial, m1, m2
+    gradient = (forces @ basis)[:, 0]
 
-    gradient = axial[:, None] * r + m1[:, None] * b1 + m2[:, None] * b2
-
-    rr = r[:, :, None] * r[:, None, :]
-    zz = z[:, :, None] * z[:, None, :]
-    rz = r[:, :, None] * z[:, None, :]
-    b1b1 = b1[:, :, None] * b1[:, None, :]
-    b2b2 = b2[:, :, None] * b2[:, None, :]
-    b1b2 = b1[:, :, None] * b2[:, None, :]
-    hessian = (
-        k_ax[:, None, None] * rr
-        + (axial / length)[:, None, None] * zz
-        + k_b[:, None, None] * (2.0 * b1b1 + 2.0 * b2b2 + b1b2 + b1b2.transpose(0, 2, 1))
-        + ((m1 + m2) / length**2)[:, None, None] * (rz + rz.transpose(0, 2, 1))
-    )
+    # H = V^T C V: EA/l0 r r^T + N/l z z^T + B^T (2EI/l0 [[2, 1], [1, 2]]) B
+    # + (M1 + M2)/l^2 (r z^T + z r^T)
+    coeff = np.zeros((n, 4, 4))
+    coeff[:, 0, 0] = k_ax
+    coeff[:, 1, 1] = axial / length
+    coeff[:, 2, 2] = coeff[:, 3, 3] = 2.0 * k_b
+    coeff[:, 2, 3] = coeff[:, 3, 2] = k_b
+    coeff[:, 0, 1] = coeff[:, 1, 0] = (m1 + m2) / length**2
+    hessian = basis.transpose(0, 2, 1) @ (coeff @ basis)
     return energy, gradient, hessian

@@ -71,20 +71,26 @@ def _membrane_terms(model: Model, q: np.ndarray, with_hessian: bool):
     qe, ox, oy = element_coordinates(model, q)
     u_e, g_e, h_e = beam_energy_gradient_hessian(qe, model.l0, model.beta0, model.ea, model.ei)
     # J = d(node coords)/d(DOFs) is the identity but for the rotation columns 2 and 5:
-    # J[:, r] = e_r - o_y e_x + o_x e_y (the rigid map), so J^T v touches only entries r
+    # J[:, r] = e_r - o_y e_x + o_x e_y (the rigid map), so J^T v touches only entries r,
+    # and only on the elements with an end tied to a rigid body
+    tied = np.flatnonzero(np.any(model.element_offsets != 0.0, axis=(1, 2)))
+    ox, oy = ox[tied], oy[tied]
     g_q = g_e.copy()
+    g_t = g_e[tied]
     for r, (ax, ay), k in ((2, (0, 1), 0), (5, (3, 4), 1)):
-        g_q[:, r] += -oy[:, k] * g_e[:, ax] + ox[:, k] * g_e[:, ay]
+        g_q[tied, r] += -oy[:, k] * g_t[:, ax] + ox[:, k] * g_t[:, ay]
     n = model.n_dof
     gradient = np.bincount(model.element_dofs.ravel(), g_q.ravel(), minlength=n)
     if not with_hessian:
         return float(u_e.sum()), gradient, None
-    h_q = h_e
+    h_t = h_e[tied]
     for r, (ax, ay), k in ((2, (0, 1), 0), (5, (3, 4), 1)):
-        h_q[:, :, r] += -oy[:, k, None] * h_q[:, :, ax] + ox[:, k, None] * h_q[:, :, ay]
-        h_q[:, r, :] += -oy[:, k, None] * h_q[:, ax, :] + ox[:, k, None] * h_q[:, ay, :]
-    h_q[:, 2, 2] -= g_e[:, 0] * ox[:, 0] + g_e[:, 1] * oy[:, 0]
-    h_q[:, 5, 5] -= g_e[:, 3] * ox[:, 1] + g_e[:, 4] * oy[:, 1]
+        h_t[:, :, r] += -oy[:, k, None] * h_t[:, :, ax] + ox[:, k, None] * h_t[:, :, ay]
+        h_t[:, r, :] += -oy[:, k, None] * h_t[:, ax, :] + ox[:, k, None] * h_t[:, ay, :]
+    h_t[:, 2, 2] -= g_t[:, 0] * ox[:, 0] + g_t[:, 1] * oy[:, 0]
+    h_t[:, 5, 5] -= g_t[:, 3] * ox[:, 1] + g_t[:, 4] * oy[:, 1]
+    h_q = h_e
+    h_q[tied] = h_t
     hessian = np.bincount(model.hessian_index, h_q.ravel(), minlength=n * n).reshape(n, n)
     return float(u_e.sum()), gradient, hessian
 
