@@ -73,13 +73,16 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
               help="probe steps over the whole sweep")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for landscape.csv, modes.json and the figures")
-def landscape_command(design_file: Path, star: float, steps: int, out: Path) -> None:
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def landscape_command(design_file: Path, star: float, steps: int, out: Path,
+                      quiet: bool) -> None:
     """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes."""
     from .studies.landscape import landscape
 
     try:
         design = load_design(design_file)
-        with tqdm(total=steps, desc="landscape", unit="step", leave=False) as bar:
+        with tqdm(total=steps, desc="landscape", unit="step", leave=False,
+                  disable=quiet) as bar:
             result = landscape(design, end_shortening_star=star, steps=steps,
                                progress=bar.update)
     except DesignError as exc:
