@@ -79,3 +79,18 @@ def test_reference_is_stress_free_with_a_large_imperfection(paper_strip):
     assert ev.energy == pytest.approx(0.0, abs=1e-20)
     mid = model.midpoint.position(model.q_ref)
     assert mid[1] > 0  # + curvature bows toward +y
+
+
+def test_contacts_between_non_neighbouring_scales_are_found(paper_experiment):
+    """The broad phase checks every pair of bodies: lay body 2's scale over body 0's."""
+    from scaledskin.model.contact_assembly import contact_terms
+
+    model = build_model(paper_experiment)
+    q = model.q_ref.copy()
+    first, third = model.rigid_bodies[0], model.rigid_bodies[2]
+    q[third.dofs[:2]] = q[first.dofs[:2]] + np.array([3.0, 0.3])  # overlapping, shifted
+    gradient = np.zeros(model.n_dof)
+    energy, contacts = contact_terms(model, q, gradient, None)
+    assert energy > 0
+    assert {c.bodies for c in contacts} >= {(0, 2)}
+    assert np.any(gradient[third.dofs] != 0) and np.any(gradient[first.dofs] != 0)
