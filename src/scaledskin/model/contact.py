@@ -453,6 +453,7 @@ def pair_energy_gradient_hessian(
     c1: float = C1,
     c2: float = C2,
     regularization: float = REGULARIZATION,
+    current: tuple[list[np.ndarray], list[np.ndarray]] | None = None,
 ):
     """Contact energy of two rigid bodies, its gradient and exact Hessian.
 
@@ -464,6 +465,8 @@ def pair_energy_gradient_hessian(
     lengths_a, lengths_b : sequences of float, scale length ``L`` of each polygon, used when
         that polygon is the penetrated one (length)
     width, contact_modulus, c1, c2, regularization : see :func:`contact_force`
+    current : optional pair of lists of (n_v, 2) arrays, the current polygons of a and b
+        when the caller has them already (:func:`polygons_at`)
 
     Returns
     -------
@@ -474,14 +477,13 @@ def pair_energy_gradient_hessian(
     contacts : list of :class:`ContactRecord` with ``force`` filled in
     """
     q_a, q_b = np.asarray(q_a, dtype=float), np.asarray(q_b, dtype=float)
-    found = _body_hits(polygons_at(q_a, polys_a), polygons_at(q_b, polys_b))
+    found, length = _found(q_a, q_b, polys_a, polys_b, lengths_a, lengths_b, current)
     if not found:
         return 0.0, np.zeros(6), np.zeros((6, 6)), []
     into_b, delta, point, normal = (
         np.concatenate([getattr(h, name) for _, _, h in found])
         for name in ("into_b", "delta", "point", "normal")
     )
-    length = np.concatenate([np.where(h.into_b, lengths_b[j], lengths_a[i]) for i, j, h in found])
     u, f, k = _law(delta, length, width, contact_modulus, c1, c2, regularization)
     grad, hess = _oriented_derivatives(into_b, point, normal, q_a, q_b)
     hessian = np.einsum("k,ki,kj->ij", k, grad, grad) + np.einsum("k,kij->ij", f, hess)
@@ -505,16 +507,26 @@ def pair_energy(
     c1: float = C1,
     c2: float = C2,
     regularization: float = REGULARIZATION,
+    current: tuple[list[np.ndarray], list[np.ndarray]] | None = None,
 ) -> float:
-    """Contact energy only (for line searches), force * length; arguments as
+    """Contact energy only, force * length; arguments as
     :func:`pair_energy_gradient_hessian`."""
-    found = _body_hits(polygons_at(np.asarray(q_a), polys_a), polygons_at(np.asarray(q_b), polys_b))
+    found, length = _found(np.asarray(q_a, dtype=float), np.asarray(q_b, dtype=float),
+                           polys_a, polys_b, lengths_a, lengths_b, current)
     if not found:
         return 0.0
     delta = np.concatenate([h.delta for _, _, h in found])
+    return float(_law(delta, length, width, contact_modulus, c1, c2, regularization)[0].sum())
+
+
+def _found(q_a, q_b, polys_a, polys_b, lengths_a, lengths_b, current):
+    """The penetrations of two bodies, and the penetrated scale's length for each."""
+    cur_a, cur_b = current or (polygons_at(q_a, polys_a), polygons_at(q_b, polys_b))
+    found = _body_hits(cur_a, cur_b)
+    if not found:
+        return found, None
     length = np.concatenate([np.where(h.into_b, lengths_b[j], lengths_a[i]) for i, j, h in found])
-    law = _law(delta, length, width, contact_modulus, c1, c2, regularization)
-    return float(law[0].sum())
+    return found, length
 
 
 def _oriented_derivatives(into_b, point, normal, q_a, q_b):

@@ -13,7 +13,13 @@ from typing import NamedTuple
 import numpy as np
 
 from .assembly import Model
-from .contact import ContactRecord, pair_energy_gradient_hessian, polygons_at
+from .contact import (
+    ContactRecord,
+    bounding_boxes_overlap,
+    pair_energy,
+    pair_energy_gradient_hessian,
+    polygons_at,
+)
 
 __all__ = ["BodyContact", "contact_energy", "contact_terms"]
 
@@ -30,18 +36,23 @@ class BodyContact(NamedTuple):
         return self.record.point
 
 
-def _candidate_pairs(model: Model, q: np.ndarray) -> list[tuple[int, int]]:
-    bodies = model.rigid_bodies
-    boxes = []
-    for body in bodies:
-        verts = np.concatenate(polygons_at(q[body.dofs], body.polygons))
-        boxes.append(np.concatenate([verts.min(axis=0), verts.max(axis=0)]))
-    boxes = np.array(boxes)
-    overlap = ((boxes[:, None, 0] <= boxes[None, :, 2]) & (boxes[None, :, 0] <= boxes[:, None, 2])
-               & (boxes[:, None, 1] <= boxes[None, :, 3])
-               & (boxes[None, :, 1] <= boxes[:, None, 3]))
+def _candidates(model: Model, q: np.ndarray):
+    """Broad phase: the current polygons of every body, and the pairs whose boxes overlap."""
+    current = [polygons_at(q[body.dofs], body.polygons) for body in model.rigid_bodies]
+    verts = [np.concatenate(polys) for polys in current]
+    boxes = np.array([np.concatenate([v.min(axis=0), v.max(axis=0)]) for v in verts])
+    overlap = bounding_boxes_overlap(boxes[:, None], boxes[None, :])
     a, b = np.nonzero(np.triu(overlap, k=1))
-    return list(zip(a.tolist(), b.tolist(), strict=True))
+    return current, list(zip(a.tolist(), b.tolist(), strict=True))
+
+
+def _law(model: Model, a, b) -> dict:
+    """Keyword arguments of the pair functions for bodies ``a`` and ``b``."""
+    law = model.design.contact
+    return {"width": model.design.membrane.width, "c1": law.c1, "c2": law.c2,
+            "regularization": law.regularization,
+            "contact_modulus": 2.0 / (1.0 / np.mean(a.contact_moduli)
+                                      + 1.0 / np.mean(b.contact_moduli))}
 
 
 def contact_terms(model: Model, q: np.ndarray, gradient: np.ndarray,
@@ -56,16 +67,13 @@ def contact_terms(model: Model, q: np.ndarray, gradient: np.ndarray,
     bodies = model.rigid_bodies
     if len(bodies) < 2:
         return 0.0, ()
-    law = model.design.contact
-    width = model.design.membrane.width
+    current, pairs = _candidates(model, q)
     total, found = 0.0, []
-    for i, j in _candidate_pairs(model, q):
+    for i, j in pairs:
         a, b = bodies[i], bodies[j]
-        modulus = 2.0 / (1.0 / np.mean(a.contact_moduli) + 1.0 / np.mean(b.contact_moduli))
         u, g, h, records = pair_energy_gradient_hessian(
             q[a.dofs], q[b.dofs], a.polygons, b.polygons, a.scale_lengths, b.scale_lengths,
-            width=width, contact_modulus=modulus, c1=law.c1, c2=law.c2,
-            regularization=law.regularization)
+            current=(current[i], current[j]), **_law(model, a, b))
         if not records:
             continue
         dofs = np.concatenate([a.dofs, b.dofs])
@@ -78,5 +86,12 @@ def contact_terms(model: Model, q: np.ndarray, gradient: np.ndarray,
 
 
 def contact_energy(model: Model, q: np.ndarray) -> float:
-    """Contact energy at ``q``, force length."""
-    return contact_terms(model, q, np.zeros(model.n_dof), None)[0]
+    """Contact energy at ``q``, force length (no derivatives)."""
+    bodies = model.rigid_bodies
+    if len(bodies) < 2:
+        return 0.0
+    current, pairs = _candidates(model, q)
+    return sum(pair_energy(q[bodies[i].dofs], q[bodies[j].dofs], bodies[i].polygons,
+                           bodies[j].polygons, bodies[i].scale_lengths, bodies[j].scale_lengths,
+                           current=(current[i], current[j]), **_law(model, bodies[i], bodies[j]))
+               for i, j in pairs)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from .newton import NewtonResult, SolverSettings, factorize, load_level
+from .newton import NewtonResult, SolverSettings, factorize, load_level, shifted_step
 
 __all__ = ["descend"]
 
@@ -28,11 +28,9 @@ def _step(h_s: np.ndarray, g_s: np.ndarray, bias_s: np.ndarray | None):
     factor = factorize(h_s)
     if factor is not None:
         return scipy.linalg.cho_solve(factor, -g_s, check_finite=False), True
-    values, vectors = scipy.linalg.eigh(h_s, subset_by_index=[0, 0])
-    lowest, phi = values[0], vectors[:, 0]
-    shift = 1.5 * abs(lowest) + 1e-12 * np.abs(h_s).max()
-    step = scipy.linalg.solve(h_s + shift * np.eye(len(g_s)), -g_s, assume_a="pos",
-                              check_finite=False)
+    step, lowest, phi = shifted_step(h_s, -g_s)
+    if step is None:
+        step = np.zeros_like(g_s)
     side = np.dot(phi, g_s)
     # at (or near) a saddle the slope along phi is round-off: the caller's bias picks the side
     if abs(side) < 0.5 * abs(lowest) * TRUST_RADIUS and bias_s is not None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-__all__ = ["NewtonResult", "SolverSettings", "factorize", "newton"]
+__all__ = ["NewtonResult", "SolverSettings", "factorize", "newton", "shifted_step"]
 
 MAX_STEP = 0.2  # largest scaled Newton step: 20 % of L_m in position, 0.2 rad in rotation
 
@@ -74,25 +74,39 @@ def factorize(matrix: np.ndarray):
         return None
 
 
+def shifted_step(matrix: np.ndarray, rhs: np.ndarray):
+    """Solve with a symmetric matrix that is not positive definite, shifted just enough to
+    be: ``(A + mu I) x = b`` with ``mu = 1.5 |lambda_min|``. The step descends the energy.
+
+    Returns
+    -------
+    step : (m,) array, or None if even the shifted matrix does not factorise
+    lowest : float, the lowest eigenvalue ``lambda_min``
+    mode : (m,) array, its unit eigenvector
+    """
+    values, vectors = scipy.linalg.eigh(matrix, subset_by_index=[0, 0])
+    shift = 1.5 * abs(values[0]) + 1e-12 * np.abs(matrix).max()
+    factor = factorize(matrix + shift * np.eye(len(rhs)))
+    step = None if factor is None else scipy.linalg.cho_solve(factor, rhs, check_finite=False)
+    return step, float(values[0]), vectors[:, 0]
+
+
 def _direction(matrix: np.ndarray, rhs: np.ndarray, scale: np.ndarray,
                descend: bool) -> tuple[np.ndarray | None, bool, bool]:
     """Newton direction, whether it descends the energy, whether the tangent is definite.
 
     With ``descend`` and a tangent that is not positive definite (an iterate deep in a
     stiff contact, or past a bifurcation), the tangent is shifted, in scaled variables,
-    just enough to be positive definite: the step then still lowers the energy.
+    just enough to be positive definite (:func:`shifted_step`): the step still lowers the
+    energy.
     """
     factor = factorize(matrix)
     if factor is not None:
         return scipy.linalg.cho_solve(factor, rhs, check_finite=False), True, True
     if descend:
-        scaled = matrix * scale[:, None] * scale[None, :]
-        lowest = scipy.linalg.eigh(scaled, eigvals_only=True, subset_by_index=[0, 0])[0]
-        shift = 1.5 * abs(lowest) + 1e-12 * np.abs(scaled).max()
-        factor = factorize(scaled + shift * np.eye(len(rhs)))
-        if factor is not None:
-            step = scale * scipy.linalg.cho_solve(factor, rhs * scale, check_finite=False)
-            return step, True, False
+        step, _, _ = shifted_step(matrix * scale[:, None] * scale[None, :], rhs * scale)
+        if step is not None:
+            return scale * step, True, False
     try:
         return scipy.linalg.solve(matrix, rhs, assume_a="sym", check_finite=False), False, False
     except (np.linalg.LinAlgError, ValueError):
@@ -137,13 +151,13 @@ def newton(evaluate: Callable, q0: np.ndarray, free: np.ndarray, scale: np.ndarr
     q = q0.copy()
     s_free = scale[free]
     ev = evaluate(q, True)
-    residual = np.inf
     started_unstable = False
     with np.errstate(all="ignore"):
+        level = load_level(ev.gradient, free, scale, energy_scale)
+        scaled = np.abs(ev.gradient[free] * s_free) / level
         for iteration in range(settings.max_iterations + 1):
             r = ev.gradient[free]
-            level = load_level(ev.gradient, free, scale, energy_scale)
-            residual = float(np.max(np.abs(r * s_free)) / level)
+            residual = float(scaled.max())
             if not np.isfinite(residual) or iteration == settings.max_iterations:
                 break
             if iteration == 0 and residual <= 1e-3 * settings.residual_tolerance:

@@ -42,7 +42,7 @@ JAM_FORCE_STAR = 2e3
 PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
-def _probe_terms(model: Model, q: np.ndarray, stiffness: float):
+def _probe_terms(model: Model, q: np.ndarray):
     """Mid-point height, its gradient (3,) and Hessian (3, 3) on the mid-point's DOFs."""
     mid = model.midpoint
     theta = q[mid.dofs[2]]
@@ -64,7 +64,7 @@ def probe_problem(model: Model, end_shortening: float) -> Problem:
 
     def evaluate_probed(q_ext: np.ndarray, with_hessian: bool = True) -> Evaluation:
         ev = evaluate(model, q_ext[:n], with_hessian)
-        y, dy, d2y = _probe_terms(model, q_ext[:n], k)
+        y, dy, d2y = _probe_terms(model, q_ext[:n])
         stretch = y - q_ext[n]
         gradient = np.append(ev.gradient, -k * stretch)
         gradient[dofs] += k * stretch * dy
@@ -80,8 +80,7 @@ def probe_problem(model: Model, end_shortening: float) -> Problem:
                        hessian=hessian)
 
     def prescribe(q_ext: np.ndarray, t: float) -> np.ndarray:
-        out = np.append(base.prescribe(q_ext[:n], end_shortening), t)
-        return out
+        return np.append(base.prescribe(q_ext[:n], end_shortening), t)
 
     return Problem(evaluate=evaluate_probed, prescribe=prescribe, free=model.free_dofs,
                    scale=np.append(model.dof_scale, model.design.membrane.length),
@@ -253,8 +252,8 @@ def _assemble(design, model, start, bare, across, outward, y0, settings, star):
     branch = np.array([0] * (len(outward.points) - 1) + [1] * len(across.points))
     y = np.array([model.midpoint.position(p.q[:n])[1] for p in points])
     f_t = np.array([p.evaluation.gradient[n] for p in points])
-    u = np.array([p.evaluation.energy - 0.5 * (p.evaluation.gradient[n]) ** 2 / (
-        PROBE_STIFFNESS * membrane.axial_stiffness / membrane.length) for p in points])
+    # the strip's energy, without the probe spring's
+    u = np.array([p.evaluation.membrane_energy + p.evaluation.contact_energy for p in points])
     u0 = float(bare.energy[-1])
     order = np.argsort(y, kind="stable")
     t_star = (y[order] - y0) / membrane.length
@@ -266,8 +265,7 @@ def _assemble(design, model, start, bare, across, outward, y0, settings, star):
     start_star = (start.mid_deflection[-1]) / membrane.length
     jammed = across.status != "converged" and reached * np.sign(start_star) > -abs(start_star)
     modes = _find_modes(model, t_star, f_star, u_star, states, settings)
-    sign = 1.0 / membrane.length
-    bifurcations = tuple(sorted((b - y0) * sign
+    bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
     status = "converged" if across.status == outward.status == "converged" else "stopped"
     message = "; ".join(m for m in (across.message, outward.message) if m)

@@ -24,9 +24,9 @@ def classify_mode(model: Model, q: np.ndarray) -> str | None:
 
     Mode I is a single bow (C shape), mode II an S shape: the deflection changes sign and
     the smaller lobe is at least 5 % of the larger (the paper's mode II shifted toward the
-    intrados of a one-face design has lobes of about 10 %). For scales on one face only, a bow away from
-    that face puts them on the extrados (``Ie``), toward it on the intrados (``Ii``); a
-    bare or two-faced design is plain ``I``.
+    intrados of a one-face design has lobes of about 10 %). For scales on one face only, a
+    bow away from that face puts them on the extrados (``Ie``), toward it on the intrados
+    (``Ii``); a bare or two-faced design is plain ``I``.
     """
     y = _deflection(model, q)
     peak = np.max(np.abs(y))
@@ -73,11 +73,10 @@ def closed_gaps(model: Model, contacts) -> tuple[int, bool]:
     """Number of gaps (adjacent pairs on a face) in contact, and whether every gap of some
     face is closed."""
     touching = {c.bodies for c in contacts}
-    per_face = {f: sum(p in touching for p in pairs)
-                for f, pairs in adjacent_pairs(model).items() if pairs}
-    closed = sum(per_face.values())
-    all_closed = any(per_face[f] == len(adjacent_pairs(model)[f]) for f in per_face)
-    return closed, all_closed
+    faces = {f: pairs for f, pairs in adjacent_pairs(model).items() if pairs}
+    per_face = {f: sum(p in touching for p in pairs) for f, pairs in faces.items()}
+    all_closed = any(per_face[f] == len(faces[f]) for f in faces)
+    return sum(per_face.values()), all_closed
 
 
 def hinge_curvatures(model: Model, q: np.ndarray) -> dict[str, np.ndarray]:
