@@ -7,7 +7,7 @@ The public API::
     result.save("out/")
 """
 
-__version__ = "0.1.0"
+from ._version import __version__ as __version__
 
 from .design import (  # noqa: E402
     Bond as Bond,

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from . import __version__
+from ._version import __version__
 from .design import DesignError, load_design
 from .studies.compression import compress
 

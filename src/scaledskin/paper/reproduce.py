@@ -12,7 +12,7 @@ from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from .. import __version__
+from .._version import __version__
 from .figures import FIGURES as STUDIES
 from .findings import Finding
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
 from ..model.energy import evaluate

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model
 from ..model.energy import Evaluation, evaluate
