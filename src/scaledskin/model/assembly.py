@@ -12,14 +12,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..design import Design
-from .bond import layer_stiffness
+from .beam import BeamSet
+from .bond import BondSet, layer_stiffness
+from .contact_element import ContactElements
 from .geometry import arc_points, rotation
 from .layout import ScalePlacement, bonded_regions, free_segments, placements
+from .rigid import place
+from .tangent import LayoutCache
 
 __all__ = ["Body", "MembranePoint", "Model", "build_model"]
 
@@ -53,55 +57,56 @@ class MembranePoint:
     s: float
 
     def position(self, q: np.ndarray) -> np.ndarray:
-        """Current (x, y) of the point, length units."""
-        return q[self.dofs[:2]] + rotation(q[self.dofs[2]]) @ self.offset
+        """Current (x, y) of the point, length units (the rigid map, :mod:`.rigid`)."""
+        x, y, _, _ = place(q[self.dofs[0]], q[self.dofs[1]], q[self.dofs[2]],
+                           self.offset[0], self.offset[1])
+        return np.array([x, y])
 
 
-@dataclass(frozen=True)
-class Bonds:
-    """Compliant-bond springs (see :mod:`.bond`), one row per bonded membrane node.
-
-    ``dofs`` (n_b, 6) are the node's and the scale's DOFs; ``a0``, ``b0``, ``t0`` (n_b, 2) the
-    reference offsets and layer tangent; ``k_t``, ``k_n`` (n_b,) the stiffnesses (force /
-    length); ``hessian_index`` the flat indices for assembly.
-    """
-
-    dofs: np.ndarray
-    a0: np.ndarray
-    b0: np.ndarray
-    t0: np.ndarray
-    k_t: np.ndarray
-    k_n: np.ndarray
-    hessian_index: np.ndarray
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Model:
     """The discrete model; immutable, shared by every solver step.
 
-    Element arrays have one row per beam element: ``element_dofs`` (n_e, 6) global DOF
-    indices of its two ends, ``element_offsets`` (n_e, 2, 2) the rigid-map offsets ``o0``
-    of its ends (zero for free nodes and clamps), ``l0``, ``beta0``, ``ea``, ``ei`` (n_e,).
+    ``elements`` are the element sets of the potential (:mod:`.element`): the beams, the
+    compliant bonds when the design has them, the probe spring once a study adds it
+    (:func:`.probe.with_probe`); ``contact`` the contact between rigid bodies (None with
+    fewer than two); ``layouts`` the band layouts of the tangent (:mod:`.tangent`).
     """
 
     design: Design
     n_dof: int
     q_ref: np.ndarray
     is_rotation: np.ndarray
-    element_dofs: np.ndarray
-    element_offsets: np.ndarray
-    l0: np.ndarray
-    beta0: np.ndarray
-    ea: np.ndarray
-    ei: np.ndarray
+    elements: tuple
+    contact: ContactElements | None
     node_points: tuple[MembranePoint, ...]
     bodies: tuple[Body, ...]
     free_dofs: np.ndarray
     driven_dof: int
     midpoint: MembranePoint
-    hessian_index: np.ndarray
-    bonds: Bonds | None = None
+    layouts: LayoutCache = field(repr=False)
     element_s: np.ndarray | None = None  # (n_e, 2) reference arc length of element ends
+    probe_dof: int | None = None
+
+    @property
+    def beams(self) -> BeamSet:
+        """The membrane's beam elements."""
+        return self.elements[0]
+
+    @property
+    def l0(self) -> np.ndarray:
+        """Reference length of each beam element, length."""
+        return self.beams.l0
+
+    @property
+    def element_dofs(self) -> np.ndarray:
+        """(n_e, 6) DOFs of each beam element's ends."""
+        return self.beams.dofs
+
+    @property
+    def bonds(self) -> BondSet | None:
+        """The compliant-bond springs, if any."""
+        return next((s for s in self.elements if s.kind == "bond"), None)
 
     @property
     def rigid_bodies(self) -> tuple[Body, ...]:
@@ -235,11 +240,11 @@ def _build_bonded(design: Design) -> Model:
     bodies.append(right)
     points.append(MembranePoint(right.dofs, np.zeros(2), length))
     elements = list(zip(points[:-1], points[1:], strict=True))
-    bonds = _bonds(design, scales, scale_bodies, points, numbering.count, curvature)
-    return dataclasses.replace(_finish(design, numbering, bodies, elements, points), bonds=bonds)
+    bonds = _bonds(design, scales, scale_bodies, points, curvature)
+    return _finish(design, numbering, bodies, elements, points, bonds)
 
 
-def _bonds(design, scales, scale_bodies, points, n_dof, curvature) -> Bonds:
+def _bonds(design, scales, scale_bodies, points, curvature) -> BondSet:
     """One spring per membrane node under each scale, over its tributary length."""
     bond, membrane = design.bond, design.membrane
     s_all = np.array([p.s for p in points])
@@ -261,39 +266,52 @@ def _bonds(design, scales, scale_bodies, points, n_dof, curvature) -> Bonds:
         dofs = np.array([np.concatenate([points[j].dofs, body.dofs]) for j in under])
         rows.append((dofs, a0, b0, t0, np.broadcast_to(k_t, len(s)), np.broadcast_to(k_n, len(s))))
     dofs, a0, b0, t0, k_t, k_n = (np.concatenate(parts) for parts in zip(*rows, strict=True))
-    index = (dofs[:, :, None] * n_dof + dofs[:, None, :]).ravel()
-    return Bonds(dofs, a0, b0, t0, np.array(k_t), np.array(k_n), index)
+    return BondSet(dofs.astype(np.int64), a0, b0, t0, np.array(k_t), np.array(k_n))
 
 
-def _finish(design, numbering, bodies, elements, points) -> Model:
+def _finish(design, numbering, bodies, elements, points, bonds=None) -> Model:
     membrane = design.membrane
     n_dof = numbering.count
     q_ref = np.zeros(n_dof)
     for body in bodies:
         q_ref[body.dofs[:2]] = body.reference_point
     body_starts = {int(b.dofs[0]) for b in bodies}
-    for p in points:
-        if int(p.dofs[0]) not in body_starts:
-            q_ref[p.dofs[:2]] = _ref_position(p, design)
-    element_dofs = np.array([np.concatenate([a.dofs, b.dofs]) for a, b in elements])
-    offsets = np.array([[a.offset, b.offset] for a, b in elements])
-    start = np.array([_ref_position(a, design) for a, _ in elements])
-    end = np.array([_ref_position(b, design) for _, b in elements])
+    nodes = [p for p in points if int(p.dofs[0]) not in body_starts]
+    if nodes:
+        q_ref[np.array([p.dofs[:2] for p in nodes])] = _ref_positions(
+            np.array([p.s for p in nodes]), design)
+    element_dofs = np.array([np.concatenate([a.dofs, b.dofs]) for a, b in elements],
+                            dtype=np.int64)
+    offsets = np.array([[a.offset, b.offset] for a, b in elements], dtype=float)
+    start = _ref_positions(np.array([a.s for a, _ in elements]), design)
+    end = _ref_positions(np.array([b.s for _, b in elements]), design)
     chord = end - start
     n_e = len(elements)
+    beams = BeamSet(element_dofs, offsets, np.hypot(chord[:, 0], chord[:, 1]),
+                    np.arctan2(chord[:, 1], chord[:, 0]),
+                    np.full(n_e, membrane.axial_stiffness),
+                    np.full(n_e, membrane.bending_stiffness))
+    sets = (beams,) if bonds is None else (beams, bonds)
     fixed = np.concatenate([bodies[0].dofs, bodies[-1].dofs])
     free = np.setdiff1d(np.arange(n_dof), fixed)
-    index = (element_dofs[:, :, None] * n_dof + element_dofs[:, None, :]).ravel()
-    midpoint = _midpoint(design, bodies, points)
-    return Model(
+    model = Model(
         design=design, n_dof=n_dof, q_ref=q_ref, is_rotation=np.array(numbering.rotation),
-        element_dofs=element_dofs, element_offsets=offsets,
-        l0=np.hypot(chord[:, 0], chord[:, 1]), beta0=np.arctan2(chord[:, 1], chord[:, 0]),
-        ea=np.full(n_e, membrane.axial_stiffness), ei=np.full(n_e, membrane.bending_stiffness),
-        node_points=tuple(points), bodies=tuple(bodies), free_dofs=free,
-        driven_dof=int(bodies[-1].dofs[0]), midpoint=midpoint, hessian_index=index,
-        element_s=np.array([[a.s, b.s] for a, b in elements]),
+        elements=sets, node_points=tuple(points), bodies=tuple(bodies),
+        free_dofs=free, driven_dof=int(bodies[-1].dofs[0]),
+        midpoint=_midpoint(design, bodies, points),
+        layouts=LayoutCache(free, n_dof, [s.dofs for s in sets]),
+        element_s=np.array([[a.s, b.s] for a, b in elements]), contact=None,
     )
+    if len(model.rigid_bodies) >= 2:
+        model = dataclasses.replace(model, contact=ContactElements.from_model(model))
+    return model
+
+
+def _ref_positions(s: np.ndarray, design: Design) -> np.ndarray:
+    """Reference (x, y) (n, 2) of the centre-line points at arc lengths ``s``."""
+    length = design.membrane.length
+    x, y, _ = arc_points(s, length, design.imperfection.curvature_star / length)
+    return np.stack([x, y], axis=1)
 
 
 def _ref_position(point: MembranePoint, design: Design) -> np.ndarray:

@@ -23,9 +23,11 @@ terms of the rotating offsets and of the rotating layer frame.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-__all__ = ["bond_energy", "bond_energy_gradient_hessian", "layer_stiffness"]
+__all__ = ["BondSet", "bond_energy", "bond_energy_gradient_hessian", "layer_stiffness"]
 
 _TH_N, _TH = 2, 5  # columns of the node and body rotations in q
 
@@ -167,3 +169,33 @@ def layer_stiffness(modulus, shear_modulus, thickness, width, tributary_length):
         / thickness
     return np.asarray(shear_modulus, dtype=float) * area_over_h, \
         np.asarray(modulus, dtype=float) * area_over_h
+
+
+@dataclass(frozen=True, eq=False)
+class BondSet:
+    """All compliant-bond springs of a model (an element set, see :mod:`.element`).
+
+    ``dofs`` (n_b, 6) are the node's and the scale's DOFs; ``a0``, ``b0``, ``t0`` (n_b, 2)
+    the reference offsets and layer tangent; ``k_t``, ``k_n`` (n_b,) the stiffnesses (force /
+    length). The springs carry their own rotations (see the module docstring), so the DOFs
+    are the raw node and body DOFs.
+    """
+
+    dofs: np.ndarray
+    a0: np.ndarray
+    b0: np.ndarray
+    t0: np.ndarray
+    k_t: np.ndarray
+    k_n: np.ndarray
+    kind: str = "bond"
+
+    def energy(self, q: np.ndarray) -> float:
+        """Elastic energy of all bonds, force length."""
+        return float(bond_energy(q[self.dofs], self.a0, self.b0, self.t0, self.k_t,
+                                 self.k_n).sum())
+
+    def energy_gradient_hessian(self, q: np.ndarray, with_hessian: bool = True):
+        """Energy, gradient (n_b, 6) and Hessian (n_b, 6, 6) (empty without ``with_hessian``)."""
+        u, g, h = bond_energy_gradient_hessian(q[self.dofs], self.a0, self.b0, self.t0,
+                                               self.k_t, self.k_n)
+        return float(u.sum()), g, (h if with_hessian else np.zeros((len(g), 0, 0)))

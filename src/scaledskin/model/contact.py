@@ -107,6 +107,18 @@ class ContactRecord(NamedTuple):
     force: float = float("nan")
 
 
+class BodyContact(NamedTuple):
+    """One penetrating vertex between rigid bodies ``bodies = (a, b)`` (indices into
+    ``model.rigid_bodies``, left to right), with the narrow phase's record."""
+
+    bodies: tuple[int, int]
+    record: ContactRecord
+
+    @property
+    def point(self) -> np.ndarray:
+        return self.record.point
+
+
 # --------------------------------------------------------------------------- geometry
 
 

@@ -8,13 +8,11 @@ A pair of bodies with different contact moduli uses the harmonic mean
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 
 from .assembly import Model
 from .contact import (
-    ContactRecord,
+    BodyContact,
     bounding_boxes_overlap,
     pair_energy,
     pair_energy_gradient_hessian,
@@ -22,18 +20,6 @@ from .contact import (
 )
 
 __all__ = ["BodyContact", "contact_energy", "contact_terms"]
-
-
-class BodyContact(NamedTuple):
-    """One penetrating vertex between rigid bodies ``bodies = (a, b)`` (indices into
-    ``model.rigid_bodies``, left to right), with the narrow phase's record."""
-
-    bodies: tuple[int, int]
-    record: ContactRecord
-
-    @property
-    def point(self) -> np.ndarray:
-        return self.record.point
 
 
 def _candidates(model: Model, q: np.ndarray):

@@ -1,109 +1,122 @@
-"""The total potential of a model and its exact derivatives with respect to all DOFs.
+"""The total potential of a model and its exact derivatives: the element sets, summed.
 
-``Pi(q) = U_membrane(q) + U_contact(q)``; prescribed displacements are imposed by the
-solver on the DOFs themselves, so their work appears as reactions (the gradient at those
-DOFs). Beam ends tied to a rigid body go through the rigid-body map
-``(x, y, theta) = (X + o_x(Theta), Y + o_y(Theta), Theta)``, ``o = R(Theta) o0``: the chain
-rule adds ``J^T H J`` and the curvature of the map, ``g_x d2x/dTheta2 + g_y d2y/dTheta2``.
+``Pi(q) = sum over the model's element sets (beams, bonds, the probe spring) + contact``.
+Prescribed displacements are imposed by the solver on the DOFs themselves, so their work
+appears as reactions (the gradient at those DOFs). :func:`energy` is the energy alone (the
+line search's trials); :func:`evaluate` adds the gradient on every DOF and, on request, the
+banded tangent on the free DOFs (:mod:`.tangent`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from .assembly import Model
-from .beam import beam_energy, beam_energy_gradient_hessian
-from .bond import bond_energy, bond_energy_gradient_hessian
-from .contact_assembly import contact_energy, contact_terms
+from .contact import BodyContact
+from .contact_kernel import ContactTable
+from .tangent import BandedTangent, add_terms
 
-__all__ = ["Evaluation", "element_coordinates", "energy", "evaluate"]
+__all__ = ["Evaluation", "dense_hessian", "element_coordinates", "energy", "evaluate"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Evaluation:
-    """Energy (force length), gradient (n_dof,) and dense Hessian (n_dof, n_dof) at ``q``."""
+    """The potential at one state.
+
+    ``energy`` = ``membrane_energy`` (beams and bonds) + ``contact_energy`` +
+    ``probe_energy`` (force length); ``gradient`` (n_dof,); ``tangent`` the free-free
+    Hessian (:class:`~.tangent.BandedTangent`, or None); ``contacts`` the penetrating
+    vertices.
+    """
 
     energy: float
     membrane_energy: float
     contact_energy: float
     gradient: np.ndarray
-    hessian: np.ndarray | None
-    contacts: tuple = ()
+    tangent: BandedTangent | None
+    contact_table: ContactTable | None = None
+    probe_energy: float = 0.0
+
+    @property
+    def n_contacts(self) -> int:
+        """Number of penetrating vertices."""
+        return 0 if self.contact_table is None else self.contact_table.n_records
+
+    @cached_property
+    def contacts(self) -> tuple[BodyContact, ...]:
+        """The penetrating vertices (built on first use)."""
+        return () if self.contact_table is None else self.contact_table.body_contacts()
 
 
-def element_coordinates(model: Model, q: np.ndarray):
-    """Element node coordinates (n_e, 6) through the rigid map, and current offsets."""
-    qe = q[model.element_dofs]
-    theta = qe[:, [2, 5]]
-    c, s = np.cos(theta), np.sin(theta)
-    o0 = model.element_offsets
-    ox = c * o0[:, :, 0] - s * o0[:, :, 1]
-    oy = s * o0[:, :, 0] + c * o0[:, :, 1]
-    qe = qe.copy()
-    qe[:, [0, 3]] += ox
-    qe[:, [1, 4]] += oy
-    return qe, ox, oy
+def element_coordinates(model: Model, q: np.ndarray) -> np.ndarray:
+    """Beam end coordinates (n_e, 6) ``[x1, y1, th1, x2, y2, th2]`` through the rigid map."""
+    return model.beams.coordinates(q)
 
 
 def membrane_energy(model: Model, q: np.ndarray) -> float:
-    """Strain energy of the membrane (and of the compliant bonds, if any), force length."""
-    qe, _, _ = element_coordinates(model, q)
-    energy = float(beam_energy(qe, model.l0, model.beta0, model.ea, model.ei).sum())
-    if model.bonds is not None:
-        b = model.bonds
-        energy += float(bond_energy(q[b.dofs], b.a0, b.b0, b.t0, b.k_t, b.k_n).sum())
-    return energy
-
-
-def _bond_terms(model: Model, q: np.ndarray, gradient, hessian) -> float:
-    b = model.bonds
-    u_b, g_b, h_b = bond_energy_gradient_hessian(q[b.dofs], b.a0, b.b0, b.t0, b.k_t, b.k_n)
-    gradient += np.bincount(b.dofs.ravel(), g_b.ravel(), minlength=model.n_dof)
-    if hessian is not None:
-        n = model.n_dof
-        hessian += np.bincount(b.hessian_index, h_b.ravel(), minlength=n * n).reshape(n, n)
-    return float(u_b.sum())
-
-
-def _membrane_terms(model: Model, q: np.ndarray, with_hessian: bool):
-    qe, ox, oy = element_coordinates(model, q)
-    u_e, g_e, h_e = beam_energy_gradient_hessian(qe, model.l0, model.beta0, model.ea, model.ei)
-    # J = d(node coords)/d(DOFs) is the identity but for the rotation columns 2 and 5:
-    # J[:, r] = e_r - o_y e_x + o_x e_y (the rigid map), so J^T v touches only entries r,
-    # and only on the elements with an end tied to a rigid body
-    tied = np.flatnonzero(np.any(model.element_offsets != 0.0, axis=(1, 2)))
-    ox, oy = ox[tied], oy[tied]
-    g_q = g_e.copy()
-    g_t = g_e[tied]
-    for r, (ax, ay), k in ((2, (0, 1), 0), (5, (3, 4), 1)):
-        g_q[tied, r] += -oy[:, k] * g_t[:, ax] + ox[:, k] * g_t[:, ay]
-    n = model.n_dof
-    gradient = np.bincount(model.element_dofs.ravel(), g_q.ravel(), minlength=n)
-    if not with_hessian:
-        return float(u_e.sum()), gradient, None
-    h_t = h_e[tied]
-    for r, (ax, ay), k in ((2, (0, 1), 0), (5, (3, 4), 1)):
-        h_t[:, :, r] += -oy[:, k, None] * h_t[:, :, ax] + ox[:, k, None] * h_t[:, :, ay]
-        h_t[:, r, :] += -oy[:, k, None] * h_t[:, ax, :] + ox[:, k, None] * h_t[:, ay, :]
-    h_t[:, 2, 2] -= g_t[:, 0] * ox[:, 0] + g_t[:, 1] * oy[:, 0]
-    h_t[:, 5, 5] -= g_t[:, 3] * ox[:, 1] + g_t[:, 4] * oy[:, 1]
-    h_q = h_e
-    h_q[tied] = h_t
-    hessian = np.bincount(model.hessian_index, h_q.ravel(), minlength=n * n).reshape(n, n)
-    return float(u_e.sum()), gradient, hessian
+    """Strain energy of the membrane and of the compliant bonds, force length."""
+    return sum(s.energy(q) for s in model.elements if s.kind != "probe")
 
 
 def energy(model: Model, q: np.ndarray) -> float:
-    """Total potential ``U_membrane + U_contact`` at ``q``, force length."""
-    return membrane_energy(model, q) + contact_energy(model, q)
+    """Total potential at ``q``, force length (no derivatives)."""
+    total = sum(s.energy(q) for s in model.elements)
+    if model.contact is not None:
+        total += model.contact.energy(q)
+    return float(total)
+
+
+def _add(element_set, q, position, gradient, band) -> float:
+    """One set's terms into the assembled arrays; a set may offer a fused ``add_to``."""
+    fused = getattr(element_set, "add_to", None)
+    if fused is not None:
+        return fused(q, position, gradient, band)
+    u, g_e, h_e = element_set.energy_gradient_hessian(q, band.shape[1] > 0)
+    add_terms(element_set.dofs, g_e, h_e, position, gradient, band)
+    return u
 
 
 def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True) -> Evaluation:
-    """Energy, gradient and (optionally) Hessian of the total potential at ``q``."""
-    u_m, gradient, hessian = _membrane_terms(model, q, with_hessian)
-    if model.bonds is not None:
-        u_m += _bond_terms(model, q, gradient, hessian)
-    u_c, contacts = contact_terms(model, q, gradient, hessian)
-    return Evaluation(u_m + u_c, u_m, u_c, gradient, hessian, contacts)
+    """Energy, gradient and (optionally) the banded free-free tangent at ``q``."""
+    contact = model.contact.terms(q, with_hessian) if model.contact is not None else None
+    layout = model.layouts.layout(None if contact is None else contact.dofs)
+    gradient = np.zeros(model.n_dof)
+    band = layout.empty() if with_hessian else _NO_BAND
+    u_m = u_p = 0.0
+    for element_set in model.elements:
+        u = _add(element_set, q, layout.position, gradient, band)
+        if element_set.kind == "probe":
+            u_p += u
+        else:
+            u_m += u
+    u_c, table = 0.0, None
+    if contact is not None:
+        if len(contact.dofs):
+            add_terms(contact.dofs, contact.gradient,
+                      contact.hessian if with_hessian else _NO_HESSIAN, layout.position,
+                      gradient, band)
+        u_c, table = contact.energy, contact.table
+    return Evaluation(u_m + u_c + u_p, u_m, u_c, gradient,
+                      BandedTangent(band, layout.order) if with_hessian else None,
+                      table, u_p)
+
+
+_NO_BAND = np.zeros((1, 0))
+_NO_HESSIAN = np.zeros((0, 0, 0))
+
+
+def dense_hessian(model: Model, q: np.ndarray) -> np.ndarray:
+    """The full (n_dof, n_dof) Hessian, prescribed DOFs included (tests, diagnostics)."""
+    n = model.n_dof
+    hessian = np.zeros((n, n))
+    sets = [(s.dofs, s.energy_gradient_hessian(q, True)[2]) for s in model.elements]
+    if model.contact is not None:
+        c = model.contact.terms(q, True)
+        sets.append((c.dofs, c.hessian))
+    for dofs, h_e in sets:
+        for e in range(len(dofs)):
+            hessian[np.ix_(dofs[e], dofs[e])] += h_e[e]
+    return hessian

@@ -15,19 +15,19 @@ positive definite the iteration is plain Newton, so the end is quadratic.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
-from .newton import NewtonResult, SolverSettings, factorize, load_level, shifted_step
+from . import linalg
+from .newton import NewtonResult, SolverSettings, load_level, shifted_step
 
 __all__ = ["descend"]
 
 TRUST_RADIUS = 0.05  # max scaled step: 5 % of L_m in position, 0.05 rad in rotation
 
 
-def _step(h_s: np.ndarray, g_s: np.ndarray, bias_s: np.ndarray | None):
-    factor = factorize(h_s)
+def _step(h_s, g_s: np.ndarray, bias_s: np.ndarray | None):
+    factor = linalg.cholesky(h_s)
     if factor is not None:
-        return scipy.linalg.cho_solve(factor, -g_s, check_finite=False), True
+        return factor.solve(-g_s), True
     step, lowest, phi = shifted_step(h_s, -g_s)
     if step is None:
         step = np.zeros_like(g_s)
@@ -52,8 +52,10 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
     q = q_start.copy()
     ev = problem.evaluate(q, True)
     for iteration in range(max_iterations):
+        if not np.isfinite(ev.tangent.band).all():
+            break
         g_s = ev.gradient[free] * s / scale_e
-        h_s = ev.hessian[np.ix_(free, free)] * s[:, None] * s[None, :] / scale_e
+        h_s = linalg.scaled(ev.tangent, s / np.sqrt(scale_e))
         d, definite = _step(h_s, g_s, bias)
         size = np.max(np.abs(d))
         if size > TRUST_RADIUS:
@@ -61,7 +63,8 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
         level = load_level(ev.gradient, free, problem.scale, scale_e) / scale_e
         if (definite and np.max(np.abs(g_s)) <= settings.residual_tolerance * level
                 and np.max(np.abs(d)) <= settings.increment_tolerance):
-            return NewtonResult(q, ev, True, iteration, float(np.max(np.abs(g_s)) / level))
+            return NewtonResult(q, ev, True, iteration, float(np.max(np.abs(g_s)) / level),
+                                definite=True)
         q, ev, moved = _backtrack(problem, q, ev, d * s, definite)
         if not moved:
             break
@@ -71,20 +74,21 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
 
 
 def _backtrack(problem, q, ev, dq, definite):
-    """Halve the step until the energy decreases (or, near a minimum, the residual does)."""
+    """Halve the step until the energy decreases (or, near a minimum, the residual does);
+    trials evaluate the energy only."""
     free = problem.free
     step = 1.0
     for _ in range(30):
         trial = q.copy()
         trial[free] += step * dq
-        trial_ev = problem.evaluate(trial, True)
-        if np.isfinite(trial_ev.energy) and trial_ev.energy < ev.energy:
-            return trial, trial_ev, True
+        energy = problem.energy(trial)
+        if np.isfinite(energy) and energy < ev.energy:
+            return trial, problem.evaluate(trial, True), True
         if definite and step == 1.0:
             # at round-off level the energy cannot decrease any more: accept a full
             # Newton step that reduces the residual
-            old = np.max(np.abs(ev.gradient[free]))
-            if np.max(np.abs(trial_ev.gradient[free])) < old:
+            trial_ev = problem.evaluate(trial, True)
+            if np.max(np.abs(trial_ev.gradient[free])) < np.max(np.abs(ev.gradient[free])):
                 return trial, trial_ev, True
         step *= 0.5
     return q, ev, False

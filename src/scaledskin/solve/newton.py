@@ -1,20 +1,23 @@
-"""Newton-Raphson with a backtracking line search on the free DOFs of a model.
+"""Newton-Raphson with an energy line search on the free DOFs of a problem.
 
-The solver sees an objective ``evaluate(q) -> Evaluation`` and index arrays; it never
-changes the model. Convergence needs both the scaled residual and the scaled increment below
-their tolerances (residuals in units of ``energy_scale``, increments in ``dof_scale``).
-Failure is a status, not an exception.
+The solver sees a :class:`~.problem.Problem` and never changes it. Each iteration
+factorises the banded tangent once (:mod:`.linalg`); the line search's trials evaluate the
+energy only, and the gradient and tangent are computed at the accepted point alone.
+Convergence needs both the scaled residual and the scaled increment below their tolerances
+(residuals in units of ``energy_scale``, increments in ``dof_scale``). Failure is a status,
+not an exception.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
+from numba import njit
 
-__all__ = ["NewtonResult", "SolverSettings", "factorize", "newton", "shifted_step"]
+from . import linalg
+
+__all__ = ["NewtonResult", "SolverSettings", "newton", "shifted_step"]
 
 MAX_STEP = 0.2  # largest scaled Newton step: 20 % of L_m in position, 0.2 rad in rotation
 
@@ -35,11 +38,19 @@ class SolverSettings:
         Newton iterations per step before the step is cut.
     max_cuts : int
         Successive halvings of a step before the path gives up (status ``diverged``).
+    line_search_steps : int
+        Halvings of a Newton step in its line search.
     stability_check : bool
         Follow stable equilibria: Newton steps descend the energy (a shifted tangent where
-        it is not positive definite), every converged state is checked for positive
-        definiteness, and an unstable one is left along the lowest eigenvector. ``False``
-        gives plain Newton on the residual, which converges to any equilibrium.
+        it is not positive definite), every converged state's tangent is tested for
+        positive definiteness, and an unstable one is left along the lowest eigenvector.
+        ``False`` gives plain Newton on the residual, which converges to any equilibrium.
+    max_solves_per_step : int
+        Budget of Newton solves per requested step (cuts and sub-steps included); a path
+        that spends it ends with status ``step_limit``.
+    raise_on_failure : bool
+        Raise :class:`~.status.StudyFailed` (carrying the result) instead of returning a
+        result whose status is not ``converged``.
     """
 
     residual_tolerance: float = 1e-8
@@ -48,6 +59,8 @@ class SolverSettings:
     max_cuts: int = 10
     line_search_steps: int = 20
     stability_check: bool = True
+    max_solves_per_step: int = 200
+    raise_on_failure: bool = False
 
 
 @dataclass(frozen=True)
@@ -56,6 +69,9 @@ class NewtonResult:
 
     ``started_unstable``: the tangent at the start (the predictor) was not positive
     definite, i.e. the continued branch had lost stability within the step.
+    ``definite``: whether the last tangent factorised (the last iterate's, within the
+    increment tolerance of ``q``), None when no iteration was needed.
+    ``finite``: False when the solve stopped on a non-finite energy, residual or tangent.
     """
 
     q: np.ndarray
@@ -64,19 +80,14 @@ class NewtonResult:
     iterations: int
     residual: float
     started_unstable: bool = False
+    definite: bool | None = None
+    finite: bool = True
 
 
-def factorize(matrix: np.ndarray):
-    """Cholesky factor of a symmetric matrix, or ``None`` if it is not positive definite."""
-    try:
-        return scipy.linalg.cho_factor(matrix, check_finite=False)
-    except np.linalg.LinAlgError:
-        return None
-
-
-def shifted_step(matrix: np.ndarray, rhs: np.ndarray):
-    """Solve with a symmetric matrix that is not positive definite, shifted just enough to
-    be: ``(A + mu I) x = b`` with ``mu = 1.5 |lambda_min|``. The step descends the energy.
+def shifted_step(matrix, rhs: np.ndarray):
+    """Solve with a symmetric band matrix that is not positive definite, shifted just
+    enough to be: ``(A + mu I) x = b`` with ``mu = 1.5 |lambda_min|``. The step descends the
+    energy.
 
     Returns
     -------
@@ -84,15 +95,13 @@ def shifted_step(matrix: np.ndarray, rhs: np.ndarray):
     lowest : float, the lowest eigenvalue ``lambda_min``
     mode : (m,) array, its unit eigenvector
     """
-    values, vectors = scipy.linalg.eigh(matrix, subset_by_index=[0, 0])
-    shift = 1.5 * abs(values[0]) + 1e-12 * np.abs(matrix).max()
-    factor = factorize(matrix + shift * np.eye(len(rhs)))
-    step = None if factor is None else scipy.linalg.cho_solve(factor, rhs, check_finite=False)
-    return step, float(values[0]), vectors[:, 0]
+    lowest, mode = linalg.lowest_mode(matrix)
+    shift = 1.5 * abs(lowest) + 1e-12 * linalg.max_abs(matrix)
+    factor = linalg.cholesky(linalg.shifted(matrix, shift))
+    return (None if factor is None else factor.solve(rhs)), lowest, mode
 
 
-def _direction(matrix: np.ndarray, rhs: np.ndarray, scale: np.ndarray,
-               descend: bool) -> tuple[np.ndarray | None, bool, bool]:
+def _direction(tangent, rhs: np.ndarray, scale: np.ndarray, descend: bool):
     """Newton direction, whether it descends the energy, whether the tangent is definite.
 
     With ``descend`` and a tangent that is not positive definite (an iterate deep in a
@@ -100,17 +109,16 @@ def _direction(matrix: np.ndarray, rhs: np.ndarray, scale: np.ndarray,
     just enough to be positive definite (:func:`shifted_step`): the step still lowers the
     energy.
     """
-    factor = factorize(matrix)
+    factor = linalg.cholesky(tangent)
     if factor is not None:
-        return scipy.linalg.cho_solve(factor, rhs, check_finite=False), True, True
+        return factor.solve(rhs), True, True
+    if not np.isfinite(tangent.band).all():
+        return None, False, False
     if descend:
-        step, _, _ = shifted_step(matrix * scale[:, None] * scale[None, :], rhs * scale)
+        step, _, _ = shifted_step(linalg.scaled(tangent, scale), rhs * scale)
         if step is not None:
             return scale * step, True, False
-    try:
-        return scipy.linalg.solve(matrix, rhs, assume_a="sym", check_finite=False), False, False
-    except (np.linalg.LinAlgError, ValueError):
-        return None, False, False
+    return linalg.solve_indefinite(tangent, rhs), False, False
 
 
 def load_level(gradient: np.ndarray, free: np.ndarray, scale: np.ndarray,
@@ -121,98 +129,135 @@ def load_level(gradient: np.ndarray, free: np.ndarray, scale: np.ndarray,
     return energy_scale + float(reactions.max())
 
 
-def residual_floor(h_ff: np.ndarray, q_free: np.ndarray, s_free: np.ndarray,
-                   level: float) -> np.ndarray:
-    """Scaled residual that round-off alone produces: a DOF of stiffness ``H_ii`` at
-    coordinate ``q_i`` cannot be placed closer than ``eps (|q_i| + s_i)``, which leaves a
-    force ``H_ii eps (|q_i| + s_i)``; times 10 for safety. Matters only for the stiff
-    contact penalty, whose forces come out of coordinate differences near round-off."""
-    stiffness = np.abs(np.diagonal(h_ff))
-    return 10.0 * np.finfo(float).eps * stiffness * (np.abs(q_free) + s_free) * s_free / level
+@njit(cache=True)
+def _measures(gradient, is_free, free, scale, energy_scale, q, diagonal, tolerance):
+    """Load level ``W``, the largest scaled residual ``|g_i| s_i / W`` on the free DOFs, and
+    whether every one is within its allowance: the tolerance, or the round-off floor
+    ``10 eps |H_ii| (|q_i| + s_i) s_i / W`` (a DOF of stiffness ``H_ii`` at coordinate
+    ``q_i`` cannot be placed closer than ``eps (|q_i| + s_i)``; matters only for the stiff
+    contact penalty). ``diagonal`` may be empty: tolerance only."""
+    level = energy_scale
+    for i in range(gradient.shape[0]):
+        if not is_free[i]:
+            level = max(level, energy_scale + abs(gradient[i] * scale[i]))
+    worst, within = 0.0, True
+    eps10 = 10.0 * np.finfo(np.float64).eps
+    for k in range(free.shape[0]):
+        i = free[k]
+        r = abs(gradient[i] * scale[i]) / level
+        worst = max(worst, r) if r == r else np.inf
+        allowed = tolerance
+        if diagonal.shape[0] > 0:
+            allowed = max(tolerance, eps10 * abs(diagonal[k]) * (abs(q[i]) + scale[i])
+                          * scale[i] / level)
+        if not r <= allowed:
+            within = False
+    return level, worst, within
 
 
-def newton(evaluate: Callable, q0: np.ndarray, free: np.ndarray, scale: np.ndarray,
-           energy_scale: float, settings: SolverSettings) -> NewtonResult:
+def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
     """Solve ``gradient(q)[free] = 0`` from ``q0`` (prescribed DOFs already set in ``q0``).
 
     Parameters
     ----------
-    evaluate : callable
-        ``evaluate(q, with_hessian) -> Evaluation`` with ``gradient`` and ``hessian``.
+    problem : Problem
+        The objective, the free DOFs and the scales (:mod:`.problem`).
     q0 : (n,) array
         Start, with prescribed DOFs at their values.
-    free : (m,) int array
-        Indices of the unknown DOFs.
-    scale : (n,) array
-        DOF scales (length units for positions, 1 for rotations).
-    energy_scale : float
-        Energy that makes residuals dimensionless, force length.
+    settings : SolverSettings
     """
-    q = q0.copy()
+    free, scale, energy_scale = problem.free, problem.scale, problem.energy_scale
+    is_free = np.zeros(len(q0), dtype=np.bool_)
+    is_free[free] = True
     s_free = scale[free]
-    ev = evaluate(q, True)
-    started_unstable = False
+    tolerance = settings.residual_tolerance
+    q = q0.copy()
+    ev = problem.evaluate(q, True)
+    started_unstable, definite = False, None
+    level, residual, _ = _measures(ev.gradient, is_free, free, scale, energy_scale, q,
+                                   _NO_DIAGONAL, tolerance)
     with np.errstate(all="ignore"):
-        level = load_level(ev.gradient, free, scale, energy_scale)
-        scaled = np.abs(ev.gradient[free] * s_free) / level
         for iteration in range(settings.max_iterations + 1):
-            r = ev.gradient[free]
-            residual = float(scaled.max())
-            if not np.isfinite(residual) or iteration == settings.max_iterations:
+            if not (np.isfinite(residual) and np.isfinite(ev.energy)):
+                return NewtonResult(q, ev, False, iteration, residual, started_unstable,
+                                    definite, finite=False)
+            if iteration == settings.max_iterations:
                 break
-            if iteration == 0 and residual <= 1e-3 * settings.residual_tolerance:
+            if iteration == 0 and residual <= 1e-3 * tolerance:
                 return NewtonResult(q, ev, True, 0, residual)
-            h_ff = ev.hessian[np.ix_(free, free)]
-            dq, definite, positive = _direction(h_ff, -r, s_free, settings.stability_check)
-            started_unstable = started_unstable or (iteration == 0 and not positive)
-            if dq is None or not np.all(np.isfinite(dq)):
-                break
-            size = float(np.max(np.abs(dq / s_free)))
+            dq, descent, definite = _direction(ev.tangent, -ev.gradient[free], s_free,
+                                               settings.stability_check)
+            started_unstable = started_unstable or (iteration == 0 and not definite)
+            if dq is None or not np.isfinite(dq).all():
+                finite = dq is not None or bool(np.isfinite(ev.tangent.band).all())
+                return NewtonResult(q, ev, False, iteration, residual, started_unstable,
+                                    definite, finite)
+            size = float(np.abs(dq / s_free).max())
             if size > MAX_STEP:  # a near-singular tangent: keep the step physical
                 dq *= MAX_STEP / size
-            q, ev, step = _line_search(evaluate, q, ev, free, dq, s_free, residual,
-                                       level, definite, settings)
-            increment = float(np.max(np.abs(step * dq / s_free)))
-            level = load_level(ev.gradient, free, scale, energy_scale)
-            scaled = np.abs(ev.gradient[free] * s_free) / level
-            allowed = np.maximum(settings.residual_tolerance,
-                                 residual_floor(h_ff, q[free], s_free, level))
-            if np.all(scaled <= allowed) and increment <= settings.increment_tolerance:
-                return NewtonResult(q, ev, True, iteration + 1, float(scaled.max()),
-                                    started_unstable)
-    return NewtonResult(q, ev, False, settings.max_iterations, residual, started_unstable)
+                size = MAX_STEP
+            diagonal = _diagonal(ev.tangent)
+            q, ev, step = _line_search(problem, q, ev, dq, s_free, residual, level,
+                                       descent, settings)
+            level, residual, within = _measures(ev.gradient, is_free, free, scale,
+                                                energy_scale, q, diagonal, tolerance)
+            if within and step * size <= settings.increment_tolerance:
+                return NewtonResult(q, ev, True, iteration + 1, residual, started_unstable,
+                                    definite)
+    return NewtonResult(q, ev, False, settings.max_iterations, residual, started_unstable,
+                        definite)
 
 
-def _acceptable(ev, trial_ev, trial_res, residual, step, slope, descent):
-    if not (np.isfinite(trial_res) and np.isfinite(trial_ev.energy)):
-        return False
-    if not descent:
-        return trial_res <= (1.0 - 1e-4 * step) * residual
-    if trial_ev.energy <= ev.energy + 1e-4 * step * slope:
-        return True
-    # at round-off level the energy cannot show the progress: let the residual judge
-    noise = 1e-12 * (abs(ev.energy) + abs(trial_ev.energy)) + 1e-300
-    return trial_ev.energy - ev.energy <= noise and trial_res < residual
+_NO_DIAGONAL = np.zeros(0)
 
 
-def _line_search(evaluate, q, ev, free, dq, s_free, residual, level, definite, settings):
-    """Backtrack the Newton step. With a positive definite tangent the step descends the
-    energy and must decrease it (Armijo); otherwise (unstable states of a constrained
-    path) the scaled residual norm is the merit."""
-    best = None
-    step = 1.0
+def _diagonal(tangent) -> np.ndarray:
+    """The tangent's diagonal in free-DOF order."""
+    diagonal = tangent.band[0]
+    if tangent.order is None:
+        return diagonal
+    out = np.empty_like(diagonal)
+    out[tangent.order] = diagonal
+    return out
+
+
+def _scaled_residual(ev, free, s_free, level) -> float:
+    return float(np.max(np.abs(ev.gradient[free] * s_free), initial=0.0) / level)
+
+
+def _line_search(problem, q, ev, dq, s_free, residual, level, descent, settings):
+    """Backtrack the Newton step. Where the step descends the energy (a positive definite
+    or shifted tangent), the energy must decrease (Armijo), judged from the energy alone;
+    otherwise (unstable states of a constrained path) the scaled residual is the merit.
+    The gradient and tangent are computed at the accepted point only."""
+    free = problem.free
     slope = float(ev.gradient[free] @ dq)
-    descent = definite and slope < 0.0
+    descent = descent and slope < 0.0
+    step, best = 1.0, None
     for _ in range(settings.line_search_steps):
         trial = q.copy()
         trial[free] += step * dq
-        trial_ev = evaluate(trial, True)
-        trial_res = float(np.max(np.abs(trial_ev.gradient[free] * s_free)) / level)
-        if np.isfinite(trial_res) and (best is None or trial_res < best[2]):
-            best = (trial, trial_ev, trial_res, step)
-        if _acceptable(ev, trial_ev, trial_res, residual, step, slope, descent):
-            return trial, trial_ev, step
+        if descent:
+            energy = problem.energy(trial)
+            if np.isfinite(energy) and energy <= ev.energy + 1e-4 * step * slope:
+                return trial, problem.evaluate(trial, True), step
+            if np.isfinite(energy) and (best is None or energy < best[0]):
+                best = (energy, trial, step)
+            # at round-off level the energy cannot show the progress: let the residual judge
+            noise = 1e-12 * (abs(ev.energy) + abs(energy)) + 1e-300
+            if np.isfinite(energy) and energy - ev.energy <= noise:
+                trial_ev = problem.evaluate(trial, True)
+                if _scaled_residual(trial_ev, free, s_free, level) < residual:
+                    return trial, trial_ev, step
+        else:
+            trial_ev = problem.evaluate(trial, True)
+            trial_res = _scaled_residual(trial_ev, free, s_free, level)
+            if np.isfinite(trial_res) and (best is None or trial_res < best[0]):
+                best = (trial_res, trial, step, trial_ev)
+            if np.isfinite(trial_res) and trial_res <= (1.0 - 1e-4 * step) * residual:
+                return trial, trial_ev, step
         step *= 0.5
     if best is None:
         return q, ev, 0.0
-    return best[0], best[1], best[3]
+    trial_ev = best[3] if len(best) > 3 else problem.evaluate(best[1], True)
+    return best[1], trial_ev, best[2]

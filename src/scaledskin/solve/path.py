@@ -4,11 +4,11 @@ A path is a sequence of converged states at increasing values of one parameter `
 end shortening, a probe displacement, ...) that the caller imposes through
 ``prescribe(q, t)``. Each step starts from a secant predictor; a step that does not converge
 is halved and retried from the last converged state, and the step grows back after easy
-steps. At every converged state the tangent on the free DOFs is factorised: if it is not
-positive definite the state is unstable, and the follower descends the energy from there
-(:func:`.minimize.descend`, leaving along the lowest eigenvector on the side chosen by
-``bias``) to a stable equilibrium, and records a bifurcation. Failure is a status with
-every converged state kept.
+steps. At every converged state the tangent on the free DOFs is tested for positive
+definiteness (the Newton solve's last Cholesky factorisation): if it is not, the state is
+unstable, and the follower descends the energy from there (:func:`.minimize.descend`,
+leaving along the lowest eigenvector on the side chosen by ``bias``) to a stable
+equilibrium, and records a bifurcation. Failure is a status with every converged state kept.
 """
 
 from __future__ import annotations
@@ -18,28 +18,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import linalg
 from .minimize import descend
-from .newton import NewtonResult, SolverSettings, factorize, newton
+from .newton import NewtonResult, SolverSettings, newton
+from .problem import Problem
+from .status import Status
 
 __all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
-
-
-@dataclass(frozen=True)
-class Problem:
-    """What the path follower needs: the objective and how the DOFs are scaled and split.
-
-    ``evaluate(q, with_hessian)`` returns an object with ``energy``, ``gradient`` and
-    ``hessian``; ``prescribe(q, t)`` returns a copy of ``q`` with the prescribed DOFs at
-    their values for parameter ``t``; ``bias(q)`` is a vector whose sign of projection on
-    an unstable eigenvector picks the side of a branch switch.
-    """
-
-    evaluate: Callable
-    prescribe: Callable
-    free: np.ndarray
-    scale: np.ndarray
-    energy_scale: float
-    bias: Callable | None = None
 
 
 @dataclass(frozen=True)
@@ -58,21 +43,21 @@ class PathResult:
     """All converged states of a path and how it ended."""
 
     points: tuple[PathPoint, ...]
-    status: str
+    status: Status
     message: str = ""
     cuts: int = 0
     bifurcations: tuple[float, ...] = field(default_factory=tuple)
+    iterations: int = 0
 
 
 def _solve(problem: Problem, q_start, t, settings) -> NewtonResult:
-    q0 = problem.prescribe(q_start, t)
-    return newton(problem.evaluate, q0, problem.free, problem.scale, problem.energy_scale,
-                  settings)
+    return newton(problem, problem.prescribe(q_start, t), settings)
 
 
-def _is_stable(problem: Problem, result: NewtonResult) -> bool:
-    free = problem.free
-    return factorize(result.evaluation.hessian[np.ix_(free, free)]) is not None
+def _is_stable(result: NewtonResult) -> bool:
+    if result.definite is not None:
+        return result.definite
+    return linalg.cholesky(result.evaluation.tangent) is not None
 
 
 def _leave_unstable(problem, result, settings):
@@ -83,22 +68,88 @@ def _leave_unstable(problem, result, settings):
     return result, False
 
 
+#: degree of the predictor's extrapolation through the last states (1: the secant)
+PREDICTOR_ORDER = 2
+
+
+def _extrapolate(history: list[PathPoint], t: float) -> np.ndarray:
+    ts = [p.t for p in history]
+    out = np.zeros_like(history[-1].q)
+    for i, p in enumerate(history):
+        weight = 1.0
+        for j, tj in enumerate(ts):
+            if j != i:
+                weight *= (t - tj) / (ts[i] - tj)
+        out += weight * p.q
+    return out
+
+
+def _predict(history: list[PathPoint], t: float) -> np.ndarray:
+    """Predictor for the state at ``t``: Lagrange extrapolation of the last states, the
+    secant through two, a parabola through three (third-order error in the step, so most
+    steps converge in two Newton iterations instead of three). The parabola is used only
+    as a correction of the secant, never larger than half the secant's own move: near a
+    contact onset or a fold of the path it would overshoot."""
+    if len(history) == 1:
+        return history[0].q
+    secant = _extrapolate(history[-2:], t)
+    if len(history) == 2:
+        return secant
+    parabola = _extrapolate(history[-3:], t)
+    move = np.abs(secant - history[-1].q).max()
+    return parabola if np.abs(parabola - secant).max() <= 0.5 * move else secant
+
+
+def _contact_count(evaluation) -> int:
+    count = getattr(evaluation, "n_contacts", None)
+    return len(evaluation.contacts) if count is None else count
+
+
+class _Budget:
+    """Newton solves left to a path (``max_solves_per_step`` per requested step)."""
+
+    def __init__(self, settings: SolverSettings, steps: int):
+        self.left = settings.max_solves_per_step * max(1, steps)
+        self.iterations = 0
+
+    def spend(self, result: NewtonResult) -> bool:
+        self.left -= 1
+        self.iterations += result.iterations
+        return self.left >= 0
+
+
 def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
                 settings: SolverSettings, progress: Callable | None = None,
                 stop: Callable | None = None) -> PathResult:
     """Follow the equilibrium path through the parameter values ``targets`` (increasing or
     decreasing), recording every converged state (sub-steps included).
 
-    ``stop(point)``, if given, may return a status (e.g. ``"jammed"``) that ends the path
-    after that point.
+    ``stop(point)``, if given, may return a status (e.g. ``Status.JAMMED``) that ends the
+    path after that point. A ``KeyboardInterrupt`` ends it with status ``interrupted``.
     """
-    first = _solve(problem, q_start, targets[0], settings)
-    if not first.converged:
-        return PathResult((), "diverged", f"no equilibrium at the start t = {targets[0]:.6g}")
-    points = [PathPoint(float(targets[0]), first.q, first.evaluation, first.iterations,
-                        _is_stable(problem, first))]
-    cuts, bifurcations = 0, []
-    velocity = np.zeros_like(q_start)
+    points: list[PathPoint] = []
+    state = {"cuts": 0, "bifurcations": []}
+    budget = _Budget(settings, len(targets) - 1)
+
+    def end(status, message=""):
+        return PathResult(tuple(points), Status(status), message, state["cuts"],
+                          tuple(state["bifurcations"]), budget.iterations)
+
+    try:
+        first = _solve(problem, q_start, targets[0], settings)
+        budget.spend(first)
+        if not first.converged:
+            status = Status.DIVERGED if first.finite else Status.NONFINITE
+            return end(status, f"no equilibrium at the start t = {targets[0]:.6g}")
+        points.append(PathPoint(float(targets[0]), first.q, first.evaluation,
+                                first.iterations, _is_stable(first)))
+        return _follow(problem, targets, settings, progress, stop, points, state, budget, end)
+    except KeyboardInterrupt:
+        return end(Status.INTERRUPTED, f"interrupted after {len(points)} states")
+
+
+def _follow(problem, targets, settings, progress, stop, points, state, budget, end):
+    history = [points[0]]  # the states since the last branch switch, for the predictor
     for k in range(1, len(targets)):
         nominal = targets[k] - targets[k - 1]
         h = nominal
@@ -106,35 +157,39 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
         while (targets[k] - points[-1].t) * np.sign(nominal) > 1e-12 * abs(nominal):
             h = np.sign(nominal) * min(abs(h), abs(targets[k] - points[-1].t))
             t = points[-1].t + h
-            result = _solve(problem, points[-1].q + velocity * h, t, settings)
+            result = _solve(problem, _predict(history, t), t, settings)
+            if not budget.spend(result):
+                return end(Status.STEP_LIMIT, f"step budget spent near t = {t:.6g} "
+                           f"({settings.max_solves_per_step} solves per step)")
             if not result.converged:
-                cuts, consecutive, h = cuts + 1, consecutive + 1, 0.5 * h
+                state["cuts"], consecutive, h = state["cuts"] + 1, consecutive + 1, 0.5 * h
                 if consecutive > settings.max_cuts:
-                    return PathResult(tuple(points), "diverged",
-                                      f"no convergence near t = {t:.6g} after {consecutive} "
-                                      "step cuts", cuts, tuple(bifurcations))
+                    status = Status.DIVERGED if result.finite else Status.NONFINITE
+                    return end(status, f"no convergence near t = {t:.6g} after "
+                               f"{consecutive} step cuts")
                 continue
-            stable = _is_stable(problem, result)  # reported even when not acted upon
-            velocity = (result.q - points[-1].q) / h
-            same_contacts = (len(result.evaluation.contacts)
-                             == len(points[-1].evaluation.contacts))
+            stable = _is_stable(result)  # reported even when not acted upon
+            same_contacts = (_contact_count(result.evaluation)
+                             == _contact_count(points[-1].evaluation))
             if result.started_unstable and stable and settings.stability_check and same_contacts:
                 # the descent already left the lost branch (a contact onset, which also
                 # makes the predicted tangent indefinite, is not a bifurcation)
-                bifurcations.append(float(t))
-            if not stable and settings.stability_check:
+                state["bifurcations"].append(float(t))
+            bifurcated = not stable and settings.stability_check
+            if bifurcated:
                 result, stable = _leave_unstable(problem, result, settings)
-                bifurcations.append(float(t))
-                velocity = np.zeros_like(velocity)  # the secant across a switch overshoots
+                state["bifurcations"].append(float(t))
             points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,
                                     stable))
+            # an extrapolation across a switch overshoots: start the history anew
+            history = ([points[-1]] if bifurcated else history[-(PREDICTOR_ORDER):]
+                       + [points[-1]])
             verdict = stop(points[-1]) if stop is not None else None
             if verdict:
-                return PathResult(tuple(points), verdict, f"{verdict} at t = {t:.6g}", cuts,
-                                  tuple(bifurcations))
+                return end(verdict, f"{verdict} at t = {t:.6g}")
             if consecutive == 0:
                 h = np.sign(nominal) * min(2.0 * abs(h), abs(nominal))
             consecutive = 0
         if progress is not None:
             progress(k)
-    return PathResult(tuple(points), "converged", "", cuts, tuple(bifurcations))
+    return end(Status.CONVERGED)

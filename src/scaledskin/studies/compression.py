@@ -9,16 +9,17 @@ converged state.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
-from ..model.energy import evaluate
+from ..model.energy import energy, evaluate
 from ..solve.newton import SolverSettings
-from ..solve.path import PathResult, Problem, follow_path
+from ..solve.path import PathResult, follow_path
+from ..solve.problem import Problem
+from ..solve.status import Status, StudyFailed
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
 
 __all__ = ["CompressionResult", "compress", "critical_force"]
@@ -40,6 +41,7 @@ def compression_problem(model: Model) -> Problem:
 
     return Problem(
         evaluate=lambda q, with_hessian=True: evaluate(model, q, with_hessian),
+        energy=lambda q: energy(model, q),
         prescribe=prescribe,
         free=model.free_dofs,
         scale=model.dof_scale,
@@ -83,7 +85,7 @@ class CompressionResult:
     n_contacts, stable, iterations : arrays, contacts, tangent positive definite, Newton
         iterations of each state
     states : tuple of (n_dof,) arrays, the DOFs of each state
-    status : ``"converged"`` or ``"diverged"`` (with ``message``)
+    status : :class:`~scaledskin.solve.status.Status` (a ``str``), with ``message``
     """
 
     design: Design
@@ -99,7 +101,7 @@ class CompressionResult:
     iterations: np.ndarray
     states: tuple = field(repr=False)
     contacts: tuple = field(repr=False)
-    status: str = "converged"
+    status: Status = Status.CONVERGED
     message: str = ""
     cuts: int = 0
     bifurcations: tuple[float, ...] = ()
@@ -158,12 +160,6 @@ class CompressionResult:
         """``F_cr`` from the knee of the curve (:func:`critical_force`), force units."""
         return critical_force(self.end_shortening, self.force)
 
-    def save(self, directory: str | Path, profile_at: float | None = None) -> Path:
-        """Write ``compression.csv``, ``summary.json``, ``compression.png``, ``shapes.png``."""
-        from ..io import save_compression
-
-        return save_compression(self, Path(directory), profile_at=profile_at)
-
 
 def _result(design, model, path: PathResult, to, steps, settings) -> CompressionResult:
     pts = path.points
@@ -217,4 +213,7 @@ def compress(design: Design, to: float, steps: int = 100,
     model = build_model(design)
     targets = np.linspace(0.0, to, int(steps) + 1)
     path = follow_path(compression_problem(model), model.q_ref, targets, settings, progress)
-    return _result(design, model, path, to, steps, settings)
+    result = _result(design, model, path, to, steps, settings)
+    if settings.raise_on_failure and result.status is not Status.CONVERGED:
+        raise StudyFailed(result)
+    return result

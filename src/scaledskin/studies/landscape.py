@@ -18,17 +18,21 @@ the probe and judged stable from the free tangent, cross-checked with the sign o
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
 import numpy as np
 
 from .._version import __version__
-from ..design import Design
+from ..design import Contact, Design
 from ..model.assembly import Model
-from ..model.energy import Evaluation, evaluate
-from ..solve.newton import SolverSettings, factorize, newton
-from ..solve.path import Problem, follow_path
+from ..model.energy import evaluate
+from ..model.probe import with_probe
+from ..solve import linalg
+from ..solve.newton import SolverSettings, newton
+from ..solve.path import follow_path
+from ..solve.problem import Problem
+from ..solve.status import Status, StudyFailed
 from .compression import compress, compression_problem
 from .observables import classify_mode
 
@@ -42,49 +46,20 @@ JAM_FORCE_STAR = 2e3
 PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
-def _probe_terms(model: Model, q: np.ndarray):
-    """Mid-point height, its gradient (3,) and Hessian (3, 3) on the mid-point's DOFs."""
-    mid = model.midpoint
-    theta = q[mid.dofs[2]]
-    ox, oy = mid.offset
-    c, s = np.cos(theta), np.sin(theta)
-    y = q[mid.dofs[1]] + s * ox + c * oy
-    dy = np.array([0.0, 1.0, c * ox - s * oy])
-    d2y = np.zeros((3, 3))
-    d2y[2, 2] = -s * ox - c * oy
-    return y, dy, d2y
-
-
-def probe_problem(model: Model, end_shortening: float) -> Problem:
-    """The compressed model with the mid-point probe; DOF ``n_dof`` is the probe ghost."""
-    n = model.n_dof
-    k = PROBE_STIFFNESS * model.design.membrane.axial_stiffness / model.design.membrane.length
-    base = compression_problem(model)
-    dofs = model.midpoint.dofs
-
-    def evaluate_probed(q_ext: np.ndarray, with_hessian: bool = True) -> Evaluation:
-        ev = evaluate(model, q_ext[:n], with_hessian)
-        y, dy, d2y = _probe_terms(model, q_ext[:n])
-        stretch = y - q_ext[n]
-        gradient = np.append(ev.gradient, -k * stretch)
-        gradient[dofs] += k * stretch * dy
-        hessian = None
-        if with_hessian:
-            hessian = np.zeros((n + 1, n + 1))
-            hessian[:n, :n] = ev.hessian
-            block = np.append(dofs, n)
-            grad_y = np.append(dy, -1.0)
-            hessian[np.ix_(block, block)] += k * np.outer(grad_y, grad_y)
-            hessian[np.ix_(dofs, dofs)] += k * stretch * d2y
-        return replace(ev, energy=ev.energy + 0.5 * k * stretch**2, gradient=gradient,
-                       hessian=hessian)
+def probe_problem(model: Model, end_shortening: float) -> tuple[Model, Problem]:
+    """The compressed model with the mid-point probe spring (:mod:`~scaledskin.model.probe`)
+    and its problem: DOF ``model.n_dof`` is the probe's ghost, prescribed to ``t``."""
+    membrane = model.design.membrane
+    probed = with_probe(model, PROBE_STIFFNESS * membrane.axial_stiffness / membrane.length)
+    base = compression_problem(probed)
+    ghost = probed.probe_dof
 
     def prescribe(q_ext: np.ndarray, t: float) -> np.ndarray:
-        return np.append(base.prescribe(q_ext[:n], end_shortening), t)
+        q_ext = base.prescribe(q_ext, end_shortening)
+        q_ext[ghost] = t
+        return q_ext
 
-    return Problem(evaluate=evaluate_probed, prescribe=prescribe, free=model.free_dofs,
-                   scale=np.append(model.dof_scale, model.design.membrane.length),
-                   energy_scale=model.energy_scale, bias=None)
+    return probed, replace(base, prescribe=prescribe, bias=None)
 
 
 @dataclass(frozen=True)
@@ -123,21 +98,40 @@ class LandscapeResult:
     modes: tuple[Mode, ...]
     bifurcations: tuple[float, ...]
     jammed: bool
-    status: str
+    status: Status
     message: str
     U0: float
     settings: SolverSettings = SolverSettings()
     version: str = __version__
 
-    def save(self, directory: str | Path) -> Path:
-        """Write ``landscape.csv``, ``modes.json``, ``landscape.png``, ``shapes.png``."""
-        from ..io import save_landscape
-
-        return save_landscape(self, Path(directory))
-
 
 def _bare(design: Design) -> Design:
     return design.model_copy(update={"scales": (), "bond": None, "name": "bare"})
+
+
+def bare_mode_energy(design: Design, end_shortening_star: float,
+                     settings: SolverSettings) -> float:
+    """``U0``: the energy of the bare membrane's mode I at ``delta_L*``, the landscape's
+    energy unit (force length). A pure function of the membrane, its imperfection and mesh,
+    computed once per process for each and reused by every landscape on that membrane."""
+    bare = _bare(design).model_copy(update={"name": None, "contact": Contact()})
+    return _bare_mode_energy(bare.model_dump_json(), float(end_shortening_star), settings)
+
+
+@functools.lru_cache(maxsize=128)
+def _bare_mode_energy(bare_json: str, end_shortening_star: float,
+                      settings: SolverSettings) -> float:
+    bare = Design.model_validate_json(bare_json)
+    delta_l = end_shortening_star * bare.membrane.length
+    result = compress(bare, to=delta_l, steps=_compression_steps(end_shortening_star),
+                      settings=settings)
+    if result.status is not Status.CONVERGED:
+        raise RuntimeError(f"the bare membrane's mode I (U0) did not converge: {result.message}")
+    return float(result.energy[-1])
+
+
+def _compression_steps(end_shortening_star: float) -> int:
+    return max(20, int(200 * end_shortening_star))
 
 
 def _mode_at(model, q: np.ndarray, settings: SolverSettings) -> tuple[bool, float]:
@@ -150,17 +144,14 @@ def _mode_at(model, q: np.ndarray, settings: SolverSettings) -> tuple[bool, floa
     and the lowest eigenvalue of the scaled free tangent at the mode.
     """
     problem = compression_problem(model)
-    result = newton(problem.evaluate, q, model.free_dofs, model.dof_scale,
-                    model.energy_scale, settings)
-    free = model.free_dofs
+    result = newton(problem, q, settings)
     moved = abs(model.midpoint.position(result.q)[1] - model.midpoint.position(q)[1])
     stable = bool(result.converged and moved < 0.01 * model.design.membrane.length
-                  and factorize(result.evaluation.hessian[np.ix_(free, free)]) is not None)
+                  and linalg.cholesky(result.evaluation.tangent) is not None)
     # the eigenvalue at the mode: where the descent settled if stable, else where it began
     ev = result.evaluation if stable else evaluate(model, q, True)
-    s = model.dof_scale[free]
-    h = ev.hessian[np.ix_(free, free)] * s[:, None] * s[None, :] / model.energy_scale
-    return stable, float(np.linalg.eigvalsh(h)[0])
+    s = model.dof_scale[model.free_dofs] / np.sqrt(model.energy_scale)
+    return stable, linalg.lowest_mode(linalg.scaled(ev.tangent, s))[0]
 
 
 def _find_modes(model, t_star, f_star, u_star, states, settings) -> list[Mode]:
@@ -196,7 +187,7 @@ def _sweep(problem, q_start, start, stop, steps, settings, jam_force, progress=N
     n = len(q_start) - 1
 
     def jammed(point):
-        return "jammed" if abs(point.evaluation.gradient[n]) > jam_force else None
+        return Status.JAMMED if abs(point.evaluation.gradient[n]) > jam_force else None
 
     tick = (lambda k: progress(1)) if progress is not None else None
     return follow_path(problem, q_start, targets, settings, progress=tick, stop=jammed)
@@ -226,12 +217,11 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     settings = settings or PROBE_SETTINGS
     length = design.membrane.length
     delta_l = end_shortening_star * length
-    start = compress(design, to=delta_l, steps=max(20, int(200 * end_shortening_star)),
+    start = compress(design, to=delta_l, steps=_compression_steps(end_shortening_star),
                      settings=settings)
-    bare = compress(_bare(design), to=delta_l, steps=max(20, int(200 * end_shortening_star)),
-                    settings=settings)
+    u0 = bare_mode_energy(design, end_shortening_star, settings)
     model = start.model
-    problem = probe_problem(model, delta_l)
+    _, problem = probe_problem(model, delta_l)
     y0 = model.midpoint.position(model.q_ref)[1]
     t0 = float(start.mid_deflection[-1])
     q0 = np.append(start.states[-1], y0 + t0)
@@ -241,11 +231,14 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     outward = _sweep(problem, q0, y0 + t0, y0 + reach * t0,
                      max(4, int(steps * (reach - 1) / (2 * reach))), settings, jam_force,
                      progress)
-    return _assemble(design, model, start, bare, across, outward, y0, settings,
-                     end_shortening_star)
+    result = _assemble(design, model, start, u0, across, outward, y0, settings,
+                       end_shortening_star)
+    if settings.raise_on_failure and result.status is not Status.CONVERGED:
+        raise StudyFailed(result)
+    return result
 
 
-def _assemble(design, model, start, bare, across, outward, y0, settings, star):
+def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     membrane = design.membrane
     n = model.n_dof
     points = list(reversed(outward.points[1:])) + list(across.points)
@@ -254,7 +247,6 @@ def _assemble(design, model, start, bare, across, outward, y0, settings, star):
     f_t = np.array([p.evaluation.gradient[n] for p in points])
     # the strip's energy, without the probe spring's
     u = np.array([p.evaluation.membrane_energy + p.evaluation.contact_energy for p in points])
-    u0 = float(bare.energy[-1])
     order = np.argsort(y, kind="stable")
     t_star = (y[order] - y0) / membrane.length
     f_star = f_t[order] * membrane.length**2 / membrane.bending_stiffness
@@ -267,7 +259,9 @@ def _assemble(design, model, start, bare, across, outward, y0, settings, star):
     modes = _find_modes(model, t_star, f_star, u_star, states, settings)
     bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
-    status = "converged" if across.status == outward.status == "converged" else "stopped"
+    failed = [p.status for p in (across, outward) if p.status is not Status.CONVERGED]
+    status = (Status.JAMMED if Status.JAMMED in failed
+              else failed[0] if failed else Status.CONVERGED)
     message = "; ".join(m for m in (across.message, outward.message) if m)
     return LandscapeResult(
         design=design, model=model, end_shortening_star=star, delta_T_star=t_star,

@@ -50,7 +50,7 @@ def curvature_profile(model: Model, q: np.ndarray) -> dict[str, np.ndarray]:
     """
     dofs = model.element_dofs
     turn = q[dofs[:, 5]] - q[dofs[:, 2]]
-    ends, _, _ = element_coordinates(model, q)
+    ends = element_coordinates(model, q)
     return {
         "x": model.element_s.mean(axis=1),
         "x_current": 0.5 * (ends[:, 0] + ends[:, 3]),

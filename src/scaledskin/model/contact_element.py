@@ -1,0 +1,56 @@
+"""Scale-to-scale contact as an element set whose elements are pairs of touching bodies.
+
+The broad phase (:func:`.contact_kernel.candidate_pairs`, sort and sweep over the bodies'
+boxes) finds the candidate pairs of rigid bodies at the current state; the compiled narrow
+phase (:mod:`.contact_kernel`, the semantics of :mod:`.contact`) gives each pair's energy,
+its gradient and Hessian on the pair's six DOFs ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)`` and the
+penetrating vertices. Only the pairs that touch are elements of the evaluation: the others
+add nothing, and leaving them out keeps the tangent's band narrow. A pair of bodies with
+different contact moduli uses the harmonic mean ``2 / (1/E_a + 1/E_b)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .contact_kernel import ContactSet, ContactTable
+
+__all__ = ["ContactElements", "ContactTerms"]
+
+
+class ContactTerms(NamedTuple):
+    """Contact at one state: energy (force length), ``dofs`` (n_c, 6) of the touching
+    pairs, their gradients (n_c, 6) and Hessians (n_c, 6, 6), and the record table."""
+
+    energy: float
+    dofs: np.ndarray
+    gradient: np.ndarray
+    hessian: np.ndarray
+    table: ContactTable
+
+
+@dataclass(frozen=True, eq=False)
+class ContactElements:
+    """The contact of a model's rigid bodies (``packed``: the kernel's arrays and law)."""
+
+    packed: ContactSet
+    kind: str = "contact"
+
+    @classmethod
+    def from_model(cls, model) -> ContactElements:
+        return cls(ContactSet.from_model(model))
+
+    def energy(self, q: np.ndarray) -> float:
+        """Contact energy at ``q``, force length (no derivatives)."""
+        return float(self.packed.energy(q))
+
+    def terms(self, q: np.ndarray, with_hessian: bool = True) -> ContactTerms:
+        """Energy, derivatives and records of the touching pairs at ``q``."""
+        u, dofs, gradient, hessian, table = self.packed.energy_gradient_hessian(q)
+        if table.ints.shape[0] < len(dofs):  # keep the pairs with a penetrating vertex
+            touching = np.unique(table.ints[:, 0])
+            dofs, gradient, hessian = dofs[touching], gradient[touching], hessian[touching]
+        return ContactTerms(float(u), dofs, gradient, hessian, table)

@@ -1,0 +1,696 @@
+"""Compiled scale-to-scale contact over all body pairs: broad phase and narrow phase in numba.
+
+Contract
+--------
+This module reproduces, on fixed-shape arrays and without Python objects in the loops, the
+semantics of :func:`.contact_assembly.contact_terms` / :func:`.contact_assembly.contact_energy`
+(which call :func:`.contact.pair_energy_gradient_hessian` / :func:`.contact.pair_energy` per
+pair of bodies): the same penetrating vertices, penetrated edges, regularised law, energies,
+gradients, exact Hessians and contact records, in the same order, equal up to round-off.
+
+Packed data (built once per model, :func:`pack_bodies`; ``n_b`` rigid bodies, clamps
+excluded, in ``model.rigid_bodies`` order, and ``n_p`` polygons)
+
+- ``body_dofs`` (n_b, 3) int64: global DOF indices of ``(X, Y, Theta)`` of each body;
+- ``poly_ref`` (n_p, 4, 2) float64: reference vertices of every scale (counter-clockwise,
+  relative to its body's reference point, length); the polygons of body ``b`` are the rows
+  ``body_first_poly[b]:body_first_poly[b + 1]``, in the order of ``Body.polygons``;
+- ``poly_body`` (n_p,) int64: owning body; ``poly_length`` (n_p,) float64: scale length
+  ``L`` (length), used when that polygon is the penetrated one;
+- ``body_first_poly`` (n_b + 1,) int64: CSR start offsets of each body's polygons;
+- ``body_modulus`` (n_b,) float64: mean of the body's scales' contact moduli (force /
+  length**2); a pair uses the harmonic mean ``2 / (1/E_a + 1/E_b)``.
+
+Law constants ``width`` (length), ``c1``, ``c2``, ``regularization`` (dimensionless) are those
+of :func:`.contact.contact_force`; ``facing_tolerance`` is :data:`.contact.FACING_TOLERANCE`
+(passed explicitly rather than frozen into the compiled code, so that numba's on-disk cache,
+keyed on this file only, can never hold a stale value).
+
+Current vertex: ``(X, Y) + R(Theta) v0``. Broad phase: one axis-aligned box per body over
+all its current vertices (:func:`body_boxes`), pairs ``i < j`` whose boxes overlap, touching
+included (:func:`candidate_pairs`, sort and sweep on ``x_min``: ``O(n log n + k)`` for ``k``
+pairs overlapping in ``x``). Inside a candidate pair, polygon pairs whose own boxes overlap
+go to the narrow phase of :mod:`.contact` (strictly-inside vertices, facing edges within
+the tolerance, nearest among them with ties to the lowest edge index).
+
+Per candidate pair ``k`` (bodies ``a = pairs[k, 0]``, ``b = pairs[k, 1]``) the gradient
+and Hessian are on the six DOFs ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)``, zero when nothing
+penetrates. Records, one per penetrating vertex, follow the reference order: pairs in the
+given (lexicographic) order, polygon pairs ``(i, j)`` with ``i`` over a's polygons, a's
+vertices into b first, then b's into a, ascending vertex index. They are returned as two
+tables, ``ints`` (m, 9) with columns :data:`INT_COLUMNS` and ``floats`` (m, 6) with columns
+:data:`FLOAT_COLUMNS`, wrapped by :class:`ContactTable`.
+
+Units: any consistent set (the project uses mm, N, MPa); angles in rad. Energies are
+force * length, gradients force (positions) and force * length (rotations).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, NamedTuple
+
+import numba
+import numpy as np
+
+from .contact import FACING_TOLERANCE
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from .assembly import Body, Model
+    from .contact_assembly import BodyContact
+
+__all__ = [
+    "FLOAT_COLUMNS",
+    "INT_COLUMNS",
+    "ContactSet",
+    "ContactTable",
+    "body_boxes",
+    "candidate_pairs",
+    "contact_energy_only",
+    "contact_terms_kernel",
+    "pack_bodies",
+]
+
+INT_COLUMNS = ("pair", "body_a", "body_b", "poly_a", "poly_b", "into_b", "vertex", "edge",
+               "count")
+"""Columns of the integer record table: pair index ``k``, the two bodies (indices into
+``model.rigid_bodies``), the polygons' indices within their bodies, 1 where a vertex of a is
+inside b, the penetrating vertex, the penetrated edge (vertices ``edge``, ``edge + 1``) and
+the number of penetrating vertices of that polygon pair (1 sharp, 2 flat, >= 3 deep)."""
+FLOAT_COLUMNS = ("delta", "force", "point_x", "point_y", "normal_x", "normal_y")
+"""Columns of the float record table: penetration (length), force magnitude (force),
+current vertex (length), unit inward normal of the penetrated edge."""
+
+_N_V = 4  # vertices per polygon (the project's scales are rectangles)
+_MAX_HITS = 2 * _N_V  # penetrating vertices per polygon pair, both directions
+
+
+# --------------------------------------------------------------------------- geometry
+
+
+@numba.njit(cache=True)
+def body_boxes(q, body_dofs, poly_ref, body_first_poly):
+    """Current axis-aligned box of each body over all its scales' vertices.
+
+    Parameters
+    ----------
+    q : (n_dof,) float64, global DOFs (length, rad)
+    body_dofs : (n_b, 3) int64; poly_ref : (n_p, 4, 2) float64; body_first_poly : (n_b + 1,)
+        int64, see the module docstring
+
+    Returns
+    -------
+    (n_b, 4) float64, ``[x_min, y_min, x_max, y_max]`` (length); a body without polygons
+    gets ``[inf, inf, -inf, -inf]``, which overlaps nothing
+    """
+    n_b = body_dofs.shape[0]
+    boxes = np.empty((n_b, 4))
+    for b in range(n_b):
+        x, y, th = q[body_dofs[b, 0]], q[body_dofs[b, 1]], q[body_dofs[b, 2]]
+        c, s = np.cos(th), np.sin(th)
+        lo_x, lo_y, hi_x, hi_y = np.inf, np.inf, -np.inf, -np.inf
+        for p in range(body_first_poly[b], body_first_poly[b + 1]):
+            for v in range(_N_V):
+                v0, v1 = poly_ref[p, v, 0], poly_ref[p, v, 1]
+                px = v0 * c + v1 * (-s) + x
+                py = v0 * s + v1 * c + y
+                lo_x, hi_x = min(lo_x, px), max(hi_x, px)
+                lo_y, hi_y = min(lo_y, py), max(hi_y, py)
+        boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3] = lo_x, lo_y, hi_x, hi_y
+    return boxes
+
+
+@numba.njit(cache=True)
+def _boxes_overlap(box, i, j):
+    """:func:`.contact.bounding_boxes_overlap` of rows ``i`` and ``j`` (touching counts)."""
+    return (box[i, 0] <= box[j, 2] and box[j, 0] <= box[i, 2]
+            and box[i, 1] <= box[j, 3] and box[j, 1] <= box[i, 3])
+
+
+@numba.njit(cache=True)
+def _argsort(keys):
+    """Stable bottom-up merge sort of the indices of ``keys`` (no nan), ``O(n log n)``.
+
+    (Plain loops: numba's own ``np.argsort`` takes seconds to compile.)
+    """
+    n = keys.shape[0]
+    idx = np.arange(n)
+    tmp = np.empty(n, dtype=np.int64)
+    width = 1
+    while width < n:
+        for lo in range(0, n, 2 * width):
+            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
+            i, j = lo, mid
+            for o in range(lo, hi):
+                if j < hi and (i >= mid or keys[idx[j]] < keys[idx[i]]):
+                    tmp[o] = idx[j]
+                    j += 1
+                else:
+                    tmp[o] = idx[i]
+                    i += 1
+        idx, tmp = tmp, idx
+        width *= 2
+    return idx
+
+
+@numba.njit(cache=True)
+def _sweep(boxes, out):
+    """Sort and sweep on ``x_min``; writes pairs ``(min, max)`` into ``out`` while it has room.
+
+    Returns
+    -------
+    count : int, number of overlapping pairs (also those that did not fit)
+    tests : int, number of box tests made (the sweep's work beyond sorting)
+    """
+    n = boxes.shape[0]
+    keys = np.empty(n)
+    for i in range(n):  # a nan x_min overlaps nothing: sort it last, with the empty boxes
+        keys[i] = boxes[i, 0] if boxes[i, 0] == boxes[i, 0] else np.inf
+    order = _argsort(keys)
+    count, tests = 0, 0
+    for ii in range(n):
+        i = order[ii]
+        x_max = boxes[i, 2]
+        for jj in range(ii + 1, n):
+            j = order[jj]
+            if not boxes[j, 0] <= x_max:  # sorted on x_min: no later box can overlap
+                break
+            tests += 1
+            if _boxes_overlap(boxes, i, j):
+                if count < out.shape[0]:
+                    out[count, 0], out[count, 1] = min(i, j), max(i, j)
+                count += 1
+    return count, tests
+
+
+@numba.njit(cache=True)
+def candidate_pairs(boxes):
+    """Broad phase: every pair of boxes that overlap, touching included.
+
+    Parameters
+    ----------
+    boxes : (n_b, 4) float64, ``[x_min, y_min, x_max, y_max]`` (length), e.g. from
+        :func:`body_boxes`
+
+    Returns
+    -------
+    (n_c, 2) int64, pairs ``(i, j)`` with ``i < j``, sorted lexicographically: the pairs, and
+    the order, of ``np.nonzero(np.triu(bounding_boxes_overlap(boxes[:, None], boxes), 1))``.
+    Cost ``O(n_b log n_b + k)``, ``k`` the pairs whose ``x`` intervals overlap.
+    """
+    n = boxes.shape[0]
+    out = np.empty((4 * n + 16, 2), dtype=np.int64)
+    count, _ = _sweep(boxes, out)
+    if count > out.shape[0]:  # more than 4 per body: run again with room for all
+        out = np.empty((count, 2), dtype=np.int64)
+        count, _ = _sweep(boxes, out)
+    return _lexicographic(out[:count].copy(), n)
+
+
+@numba.njit(cache=True)
+def _lexicographic(pairs, n):
+    """Pairs of indices in ``range(n)`` sorted on (first, second): two stable counting
+    sorts, least significant key first, ``O(n + len(pairs))``."""
+    by_second = np.empty_like(pairs)
+    result = np.empty_like(pairs)
+    _counting_sort(pairs, by_second, 1, n)
+    _counting_sort(by_second, result, 0, n)
+    return result
+
+
+@numba.njit(cache=True)
+def _counting_sort(src, dst, column, n):
+    """Rows of ``src`` into ``dst``, stably sorted on ``src[:, column]`` in ``range(n)``."""
+    start = np.zeros(n + 1, dtype=np.int64)
+    for r in range(src.shape[0]):
+        start[src[r, column] + 1] += 1
+    for i in range(n):
+        start[i + 1] += start[i]
+    for r in range(src.shape[0]):
+        slot = start[src[r, column]]
+        start[src[r, column]] += 1
+        dst[slot, 0], dst[slot, 1] = src[r, 0], src[r, 1]
+
+
+@numba.njit(cache=True)
+def _geometry(q, body_dofs, poly_ref, body_first_poly, pairs):
+    """Current vertices, unit inward edge normals and boxes of the polygons of the bodies
+    that appear in ``pairs`` (other rows are left unset)."""
+    n_b, n_p = body_dofs.shape[0], poly_ref.shape[0]
+    cur = np.empty((n_p, _N_V, 2))
+    nrm = np.empty((n_p, _N_V, 2))
+    box = np.empty((n_p, 4))
+    used = np.zeros(n_b, dtype=np.bool_)
+    for k in range(pairs.shape[0]):
+        used[pairs[k, 0]] = True
+        used[pairs[k, 1]] = True
+    for b in range(n_b):
+        if not used[b]:
+            continue
+        x, y, th = q[body_dofs[b, 0]], q[body_dofs[b, 1]], q[body_dofs[b, 2]]
+        c, s = np.cos(th), np.sin(th)
+        for p in range(body_first_poly[b], body_first_poly[b + 1]):
+            for v in range(_N_V):
+                v0, v1 = poly_ref[p, v, 0], poly_ref[p, v, 1]
+                cur[p, v, 0] = v0 * c + v1 * (-s) + x  # as p @ R.T + x
+                cur[p, v, 1] = v0 * s + v1 * c + y
+            for e in range(_N_V):
+                nxt = (e + 1) % _N_V
+                t0 = cur[p, nxt, 0] - cur[p, e, 0]
+                t1 = cur[p, nxt, 1] - cur[p, e, 1]
+                h = np.hypot(t0, t1)
+                nrm[p, e, 0] = -t1 / h
+                nrm[p, e, 1] = t0 / h
+            lo_x, lo_y, hi_x, hi_y = cur[p, 0, 0], cur[p, 0, 1], cur[p, 0, 0], cur[p, 0, 1]
+            for v in range(1, _N_V):
+                lo_x, hi_x = min(lo_x, cur[p, v, 0]), max(hi_x, cur[p, v, 0])
+                lo_y, hi_y = min(lo_y, cur[p, v, 1]), max(hi_y, cur[p, v, 1])
+            box[p, 0], box[p, 1], box[p, 2], box[p, 3] = lo_x, lo_y, hi_x, hi_y
+    return cur, nrm, box
+
+
+@numba.njit(cache=True)
+def _penetrations(cur, nrm, pv, pe, into_b, tol, ints, floats, m):
+    """:func:`.contact._penetrations` of polygon ``pv``'s vertices into polygon ``pe``.
+
+    Appends one row per penetrating vertex at ``m`` (columns into_b, vertex, edge of
+    ``ints``; delta, point, normal of ``floats``) and returns the new row count.
+    """
+    dist = np.empty(_N_V)
+    facing = np.empty(_N_V)
+    for i in range(_N_V):
+        inside = True
+        for j in range(_N_V):
+            dist[j] = ((cur[pv, i, 0] - cur[pe, j, 0]) * nrm[pe, j, 0]
+                       + (cur[pv, i, 1] - cur[pe, j, 1]) * nrm[pe, j, 1])
+            inside = inside and dist[j] > 0.0
+        if not inside:
+            continue
+        prev = (i + _N_V - 1) % _N_V  # the two edges of pv meeting at vertex i: i and i - 1
+        best_facing = np.inf
+        for j in range(_N_V):
+            f_own = nrm[pv, i, 0] * nrm[pe, j, 0] + nrm[pv, i, 1] * nrm[pe, j, 1]
+            f_prev = nrm[pv, prev, 0] * nrm[pe, j, 0] + nrm[pv, prev, 1] * nrm[pe, j, 1]
+            facing[j] = min(f_own, f_prev)
+            best_facing = min(best_facing, facing[j])
+        edge, nearest = -1, np.inf
+        for j in range(_N_V):
+            if facing[j] <= best_facing + tol and dist[j] < nearest:  # argmin: first wins
+                edge, nearest = j, dist[j]
+        ints[m, 5], ints[m, 6], ints[m, 7] = into_b, i, edge
+        floats[m, 0] = nearest
+        floats[m, 2], floats[m, 3] = cur[pv, i, 0], cur[pv, i, 1]
+        floats[m, 4], floats[m, 5] = nrm[pe, edge, 0], nrm[pe, edge, 1]
+        m += 1
+    return m
+
+
+@numba.njit(cache=True)
+def _pair_hits(cur, nrm, box, pairs, k, first, tol, ints, floats, m):
+    """Broad and narrow phase over the polygon pairs of candidate pair ``k``
+    (:func:`.contact._body_hits`); appends complete records at ``m``, returns the count."""
+    a, b = pairs[k, 0], pairs[k, 1]
+    for pa in range(first[a], first[a + 1]):
+        for pb in range(first[b], first[b + 1]):
+            if not _boxes_overlap(box, pa, pb):
+                continue
+            m0 = m
+            m = _penetrations(cur, nrm, pa, pb, 1, tol, ints, floats, m)
+            m = _penetrations(cur, nrm, pb, pa, 0, tol, ints, floats, m)
+            for r in range(m0, m):
+                ints[r, 0], ints[r, 1], ints[r, 2] = k, a, b
+                ints[r, 3], ints[r, 4] = pa - first[a], pb - first[b]
+                ints[r, 8] = m - m0
+    return m
+
+
+@numba.njit(cache=True)
+def _law(delta, length, width, modulus, c1, c2, regularization):
+    """Energy, force and stiffness of the regularised law (:func:`.contact._law`), scalar."""
+    scale = c1 * width * modulus * length
+    d_r = regularization * length
+    f_r = scale * regularization**c2
+    if delta >= d_r:
+        u_r = f_r * d_r * (4.0 - c2) / 6.0
+        f = scale * (delta / length) ** c2
+        u = u_r + scale * length / (c2 + 1.0) * (
+            (delta / length) ** (c2 + 1.0) - regularization ** (c2 + 1.0))
+        return u, f, c2 * f / delta
+    s = min(max(delta, 0.0), d_r)
+    a = f_r / d_r
+    f = a * s * ((2.0 - c2) - (1.0 - c2) * s / d_r)
+    k = a * ((2.0 - c2) - 2.0 * (1.0 - c2) * s / d_r) if delta > 0.0 else 0.0
+    u = a * s * s * ((2.0 - c2) / 2.0 - (1.0 - c2) * s / (3.0 * d_r))
+    return u, f, k
+
+
+@numba.njit(cache=True)
+def _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization):
+    if not regularization > 0.0:
+        raise ValueError("regularization must be > 0: the power law with C2 < 1 has an "
+                         "infinite stiffness at first touch")
+    if poly_ref.shape[1] != _N_V or poly_ref.shape[2] != 2:
+        raise ValueError("poly_ref must be (n_p, 4, 2)")
+    if body_first_poly.shape[0] != body_dofs.shape[0] + 1 or pairs.shape[1] != 2:
+        raise ValueError("body_first_poly must be (n_b + 1,) and pairs (n_c, 2)")
+    n_b = body_dofs.shape[0]
+    for k in range(pairs.shape[0]):
+        if not 0 <= pairs[k, 0] < pairs[k, 1] < n_b:
+            raise ValueError("pairs must hold body indices i < j")
+    for b in range(n_b):
+        for c in range(3):
+            if not 0 <= body_dofs[b, c] < q.shape[0]:
+                raise IndexError("body_dofs out of range of q")
+
+
+@numba.njit(cache=True)
+def _record_bound(pairs, first):
+    bound = 0
+    for k in range(pairs.shape[0]):
+        a, b = pairs[k, 0], pairs[k, 1]
+        bound += _MAX_HITS * (first[a + 1] - first[a]) * (first[b + 1] - first[b])
+    return bound
+
+
+# --------------------------------------------------------------------------- kernels
+
+
+@numba.njit(cache=True)
+def contact_energy_only(q, body_dofs, poly_ref, poly_length, body_first_poly, body_modulus,
+                        pairs, width, c1, c2, regularization, facing_tolerance):
+    """Total contact energy over the candidate pairs, without derivatives.
+
+    Parameters
+    ----------
+    q : (n_dof,) float64, global DOFs (length, rad)
+    body_dofs, poly_ref, poly_length, body_first_poly, body_modulus : packed bodies, see
+        the module docstring
+    pairs : (n_c, 2) int64, candidate pairs ``i < j`` (:func:`candidate_pairs`)
+    width, c1, c2, regularization : float, law constants (:func:`.contact.contact_force`)
+    facing_tolerance : float, :data:`.contact.FACING_TOLERANCE`
+
+    Returns
+    -------
+    float, force * length; :func:`.contact_assembly.contact_energy` for these pairs
+    """
+    _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization)
+    cur, nrm, box = _geometry(q, body_dofs, poly_ref, body_first_poly, pairs)
+    ints = np.empty((_MAX_HITS, 9), dtype=np.int64)  # rows of one polygon pair at a time
+    floats = np.empty((_MAX_HITS, 6))
+    first = body_first_poly
+    total = 0.0
+    for k in range(pairs.shape[0]):
+        a, b = pairs[k, 0], pairs[k, 1]
+        modulus = 2.0 / (1.0 / body_modulus[a] + 1.0 / body_modulus[b])
+        pair_total = 0.0
+        for pa in range(first[a], first[a + 1]):
+            for pb in range(first[b], first[b + 1]):
+                if not _boxes_overlap(box, pa, pb):
+                    continue
+                m = _penetrations(cur, nrm, pa, pb, 1, facing_tolerance, ints, floats, 0)
+                m = _penetrations(cur, nrm, pb, pa, 0, facing_tolerance, ints, floats, m)
+                for r in range(m):
+                    length = poly_length[pb] if ints[r, 5] else poly_length[pa]
+                    pair_total += _law(floats[r, 0], length, width, modulus, c1, c2,
+                                       regularization)[0]
+        total += pair_total
+    return total
+
+
+@numba.njit(cache=True)
+def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, body_modulus,
+                         pairs, width, c1, c2, regularization, facing_tolerance):
+    """Contact energy, per-pair gradients and exact Hessians, and the contact records.
+
+    Parameters
+    ----------
+    as :func:`contact_energy_only`
+
+    Returns
+    -------
+    energy : float, force * length
+    grad : (n_c, 6) float64, per pair on ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)``, ``a =
+        pairs[k, 0]`` (force; force * length for rotations); zero without penetration
+    hess : (n_c, 6, 6) float64, symmetric, exact for fixed vertex / edge identities
+    ints : (m, 9) int64, one row per penetrating vertex, columns :data:`INT_COLUMNS`
+    floats : (m, 6) float64, columns :data:`FLOAT_COLUMNS`
+
+    Scattering ``grad[k]`` and ``hess[k]`` onto ``body_dofs[pairs[k]].ravel()`` gives what
+    :func:`.contact_assembly.contact_terms` adds into the global arrays.
+    """
+    _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization)
+    n_c = pairs.shape[0]
+    first = body_first_poly
+    cur, nrm, box = _geometry(q, body_dofs, poly_ref, first, pairs)
+    bound = _record_bound(pairs, first)
+    ints = np.empty((bound, 9), dtype=np.int64)
+    floats = np.empty((bound, 6))
+    grad = np.zeros((n_c, 6))
+    hess = np.zeros((n_c, 6, 6))
+    kgg = np.empty((6, 6))
+    fh = np.empty((6, 6))
+    g = np.empty(6)
+    total, m = 0.0, 0
+    for k in range(n_c):
+        start = m
+        m = _pair_hits(cur, nrm, box, pairs, k, first, facing_tolerance, ints, floats, m)
+        if m == start:
+            continue
+        a, b = pairs[k, 0], pairs[k, 1]
+        modulus = 2.0 / (1.0 / body_modulus[a] + 1.0 / body_modulus[b])
+        xa, ya = q[body_dofs[a, 0]], q[body_dofs[a, 1]]
+        xb, yb = q[body_dofs[b, 0]], q[body_dofs[b, 1]]
+        kgg[:, :] = 0.0
+        fh[:, :] = 0.0
+        pair_total = 0.0
+        for r in range(start, m):
+            into_b = ints[r, 5] == 1
+            pen = first[b] + ints[r, 4] if into_b else first[a] + ints[r, 3]
+            u, f, stiff = _law(floats[r, 0], poly_length[pen], width, modulus, c1, c2,
+                               regularization)
+            floats[r, 1] = f
+            pair_total += u
+            px, py, n0, n1 = floats[r, 2], floats[r, 3], floats[r, 4], floats[r, 5]
+            # _penetration_derivatives in (vertex body, edge body) order, placed at offsets
+            # ov, oe of the (a, b) order (the swap of _oriented_derivatives)
+            if into_b:
+                ov, oe, xv, yv, xe, ye = 0, 3, xa, ya, xb, yb
+            else:
+                ov, oe, xv, yv, xe, ye = 3, 0, xb, yb, xa, ya
+            rvx, rvy, rex, rey = px - xv, py - yv, px - xe, py - ye
+            g[ov], g[ov + 1], g[ov + 2] = n0, n1, rvx * n1 - rvy * n0
+            g[oe], g[oe + 1], g[oe + 2] = -n0, -n1, -(rex * n1 - rey * n0)
+            for i in range(6):
+                grad[k, i] += f * g[i]
+                for j in range(6):
+                    kgg[i, j] += stiff * g[i] * g[j]
+            nr_v = n0 * rvx + n1 * rvy
+            nr_e = n0 * rex + n1 * rey
+            th_e = oe + 2
+            for i, value in ((ov, -n1), (ov + 1, n0), (oe, n1), (oe + 1, -n0),
+                             (ov + 2, nr_v)):
+                fh[i, th_e] += f * value
+                fh[th_e, i] += f * value
+            fh[ov + 2, ov + 2] += f * -nr_v
+            fh[th_e, th_e] += f * -nr_e
+        for i in range(6):
+            for j in range(6):
+                hess[k, i, j] = kgg[i, j] + fh[i, j]
+        total += pair_total
+    return total, grad, hess, ints[:m].copy(), floats[:m].copy()
+
+
+# --------------------------------------------------------------------------- Python side
+
+
+def pack_bodies(bodies: Sequence[Body]):
+    """Packed arrays of the module docstring from rigid bodies (clamps excluded).
+
+    Parameters
+    ----------
+    bodies : sequence of :class:`.assembly.Body`, e.g. ``model.rigid_bodies``; every polygon
+        must have 4 vertices
+
+    Returns
+    -------
+    body_dofs (n_b, 3) int64, poly_ref (n_p, 4, 2) float64, poly_body (n_p,) int64,
+    poly_length (n_p,) float64, body_first_poly (n_b + 1,) int64, body_modulus (n_b,) float64
+    (nan for a body without scales, which never touches anything)
+    """
+    counts = np.array([len(b.polygons) for b in bodies], dtype=np.int64)
+    polys = [np.asarray(p, dtype=np.float64) for b in bodies for p in b.polygons]
+    if any(p.shape != (_N_V, 2) for p in polys):
+        raise ValueError(f"every scale polygon must be ({_N_V}, 2)")
+    body_dofs = np.array([np.asarray(b.dofs) for b in bodies], dtype=np.int64).reshape(-1, 3)
+    poly_ref = np.array(polys, dtype=np.float64).reshape(-1, _N_V, 2)
+    poly_body = np.repeat(np.arange(len(bodies), dtype=np.int64), counts)
+    poly_length = np.array([x for b in bodies for x in b.scale_lengths], dtype=np.float64)
+    if len(poly_length) != len(poly_ref):
+        raise ValueError("one scale length per polygon is needed")
+    first = np.concatenate(([0], np.cumsum(counts))).astype(np.int64)
+    modulus = np.array([np.mean(b.contact_moduli) if b.contact_moduli else np.nan
+                        for b in bodies], dtype=np.float64)
+    return body_dofs, poly_ref, poly_body, poly_length, first, modulus
+
+
+class ContactTable(NamedTuple):
+    """Contact records as two tables, one row per penetrating vertex.
+
+    ``ints`` (m, 9) int64 with columns :data:`INT_COLUMNS`, ``floats`` (m, 6) float64 with
+    columns :data:`FLOAT_COLUMNS`; the properties are views of their columns.
+    """
+
+    ints: np.ndarray
+    floats: np.ndarray
+
+    @property
+    def n_records(self) -> int:
+        """m, the number of penetrating vertices (``len(table)`` is the tuple's 2)."""
+        return len(self.ints)
+
+    @property
+    def pair(self) -> np.ndarray:
+        """(m,) candidate-pair index ``k``."""
+        return self.ints[:, 0]
+
+    @property
+    def bodies(self) -> np.ndarray:
+        """(m, 2) the two bodies ``(a, b)``, indices into ``model.rigid_bodies``."""
+        return self.ints[:, 1:3]
+
+    @property
+    def poly_a(self) -> np.ndarray:
+        """(m,) polygon index within body a."""
+        return self.ints[:, 3]
+
+    @property
+    def poly_b(self) -> np.ndarray:
+        """(m,) polygon index within body b."""
+        return self.ints[:, 4]
+
+    @property
+    def into_b(self) -> np.ndarray:
+        """(m,) bool, True where a vertex of a is inside b (``into == "ab"``)."""
+        return self.ints[:, 5].astype(bool)
+
+    @property
+    def vertex(self) -> np.ndarray:
+        """(m,) penetrating vertex index."""
+        return self.ints[:, 6]
+
+    @property
+    def edge(self) -> np.ndarray:
+        """(m,) penetrated edge index."""
+        return self.ints[:, 7]
+
+    @property
+    def count(self) -> np.ndarray:
+        """(m,) penetrating vertices of the record's polygon pair."""
+        return self.ints[:, 8]
+
+    @property
+    def delta(self) -> np.ndarray:
+        """(m,) penetration, length."""
+        return self.floats[:, 0]
+
+    @property
+    def force(self) -> np.ndarray:
+        """(m,) force magnitude, force."""
+        return self.floats[:, 1]
+
+    @property
+    def point(self) -> np.ndarray:
+        """(m, 2) current position of the penetrating vertex, length."""
+        return self.floats[:, 2:4]
+
+    @property
+    def normal(self) -> np.ndarray:
+        """(m, 2) unit inward normal of the penetrated edge."""
+        return self.floats[:, 4:6]
+
+    def body_contacts(self) -> tuple[BodyContact, ...]:
+        """The records as :class:`.contact.BodyContact` objects, as
+        :func:`.contact_assembly.contact_terms` returns them (a Python loop: for reports,
+        not for the solver's inner loop)."""
+        from .contact import BodyContact, ContactRecord
+
+        kinds = {1: "sharp", 2: "flat"}
+        return tuple(
+            BodyContact((int(row[1]), int(row[2])), ContactRecord(
+                "ab" if row[5] else "ba", int(row[6]), int(row[7]), float(val[0]),
+                kinds.get(int(row[8]), "deep"), val[2:4].copy(), val[4:6].copy(),
+                int(row[3]), int(row[4]), float(val[1])))
+            for row, val in zip(self.ints, self.floats, strict=True))
+
+
+@dataclass(frozen=True, eq=False)
+class ContactSet:
+    """The packed scales of a model and its contact law, for the compiled kernels.
+
+    Attributes are the packed arrays and law constants of the module docstring.
+    """
+
+    body_dofs: np.ndarray
+    poly_ref: np.ndarray
+    poly_body: np.ndarray
+    poly_length: np.ndarray
+    body_first_poly: np.ndarray
+    body_modulus: np.ndarray
+    width: float
+    c1: float
+    c2: float
+    regularization: float
+    facing_tolerance: float = FACING_TOLERANCE
+
+    @classmethod
+    def from_model(cls, model: Model) -> ContactSet:
+        """Pack ``model.rigid_bodies`` with the design's width and contact law."""
+        law = model.design.contact
+        if not law.regularization > 0.0:
+            raise ValueError(f"regularization must be > 0 (got {law.regularization})")
+        return cls(*pack_bodies(model.rigid_bodies), width=float(model.design.membrane.width),
+                   c1=float(law.c1), c2=float(law.c2),
+                   regularization=float(law.regularization))
+
+    @property
+    def n_bodies(self) -> int:
+        return len(self.body_dofs)
+
+    def boxes(self, q: np.ndarray) -> np.ndarray:
+        """(n_b, 4) current boxes of the bodies (:func:`body_boxes`), length."""
+        return body_boxes(np.ascontiguousarray(q, dtype=np.float64), self.body_dofs,
+                          self.poly_ref, self.body_first_poly)
+
+    def pairs(self, q: np.ndarray) -> np.ndarray:
+        """(n_c, 2) int64 candidate pairs of bodies at ``q`` (:func:`candidate_pairs`)."""
+        return candidate_pairs(self.boxes(q))
+
+    def energy(self, q: np.ndarray, pairs: np.ndarray | None = None) -> float:
+        """Contact energy (force * length) over ``pairs`` (default: :meth:`pairs` at ``q``)."""
+        q = np.ascontiguousarray(q, dtype=np.float64)
+        pairs = self.pairs(q) if pairs is None else np.ascontiguousarray(pairs, dtype=np.int64)
+        return contact_energy_only(q, self.body_dofs, self.poly_ref, self.poly_length,
+                                   self.body_first_poly, self.body_modulus, pairs,
+                                   self.width, self.c1, self.c2, self.regularization,
+                                   self.facing_tolerance)
+
+    def energy_gradient_hessian(self, q: np.ndarray, pairs: np.ndarray | None = None):
+        """Energy, per-pair DOFs, gradients, Hessians and records over ``pairs``.
+
+        Returns
+        -------
+        energy : float, force * length
+        pair_dofs : (n_c, 6) int64, global DOFs ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)``
+        grad : (n_c, 6) and hess : (n_c, 6, 6) float64, see :func:`contact_terms_kernel`
+        records : :class:`ContactTable`
+        """
+        q = np.ascontiguousarray(q, dtype=np.float64)
+        pairs = self.pairs(q) if pairs is None else np.ascontiguousarray(pairs, dtype=np.int64)
+        u, grad, hess, ints, floats = contact_terms_kernel(
+            q, self.body_dofs, self.poly_ref, self.poly_length, self.body_first_poly,
+            self.body_modulus, pairs, self.width, self.c1, self.c2, self.regularization,
+            self.facing_tolerance)
+        pair_dofs = self.body_dofs[pairs].reshape(-1, 6)
+        return u, pair_dofs, grad, hess, ContactTable(ints, floats)

@@ -1,0 +1,48 @@
+"""What the solvers see of a model: callables and index arrays, nothing else.
+
+The solvers import nothing from the model: a :class:`Problem` hands them the objective and
+how the DOFs are scaled and split, and they never change it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Problem"]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """The objective of a path and how its DOFs are scaled and split.
+
+    Attributes
+    ----------
+    evaluate : callable
+        ``evaluate(q, with_hessian) -> evaluation`` with ``energy`` (float), ``gradient``
+        (n,) and ``tangent`` (the banded free-free Hessian, see :mod:`.linalg`, or None).
+    energy : callable
+        ``energy(q) -> float``, the same potential without derivatives (line searches).
+    prescribe : callable
+        ``prescribe(q, t)`` returns a copy of ``q`` with the prescribed DOFs at their
+        values for the path parameter ``t``.
+    free : (m,) int array
+        The unknown DOFs.
+    scale : (n,) array
+        DOF scales (length units for positions, 1 for rotations).
+    energy_scale : float
+        Energy that makes residuals dimensionless, force length.
+    bias : callable, optional
+        ``bias(q)``, a vector whose projection on an unstable eigenvector picks the side of
+        a branch switch.
+    """
+
+    evaluate: Callable
+    energy: Callable
+    prescribe: Callable
+    free: np.ndarray
+    scale: np.ndarray
+    energy_scale: float
+    bias: Callable | None = None

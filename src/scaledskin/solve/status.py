@@ -1,0 +1,41 @@
+"""How a study ends: one status per way, and the opt-in exception for callers who prefer one.
+
+Failure is a result, not an exception buried in a loop: every study returns its converged
+states and a :class:`Status`; ``raise_on_failure=True`` turns anything but ``converged``
+into a :class:`StudyFailed` carrying that result.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+__all__ = ["Status", "StudyFailed"]
+
+
+class Status(StrEnum):
+    """The ways a path or a study ends (the value is what files and the CLI show)."""
+
+    CONVERGED = "converged"
+    """every requested state was reached"""
+    STEP_LIMIT = "step_limit"
+    """the path used up its budget of steps (or step cuts) before the end"""
+    JAMMED = "jammed"
+    """a landscape probe could not carry the strip on (contact forces without bound)"""
+    DIVERGED = "diverged"
+    """Newton found no equilibrium even after the step was cut ``max_cuts`` times"""
+    NONFINITE = "nonfinite"
+    """the energy, the gradient or the tangent stopped being finite"""
+    INTERRUPTED = "interrupted"
+    """the user stopped the run (Ctrl-C); the states reached are kept"""
+
+    @property
+    def ok(self) -> bool:
+        return self is Status.CONVERGED
+
+
+class StudyFailed(RuntimeError):
+    """A study that did not converge, raised on request; ``result`` holds what was reached."""
+
+    def __init__(self, result):
+        super().__init__(f"{result.status}: {result.message}")
+        self.result = result
