@@ -48,6 +48,12 @@ class SolverSettings:
     max_solves_per_step : int
         Budget of Newton solves per requested step (cuts and sub-steps included); a path
         that spends it ends with status ``step_limit``.
+    predictor : ``"parabola"`` or ``"secant"``
+        How a path step starts: extrapolated through the last three states (third order in
+        the step, about two Newton iterations a step instead of three on smooth paths; the
+        secant near contacts) or the last two. Where a step crosses a bifurcation, the
+        predictor's side of the lost branch picks the side Newton's descent slides to, so
+        paths through bifurcations (the landscape's probe) differ with it.
     raise_on_failure : bool
         Raise :class:`~.status.StudyFailed` (carrying the result) instead of returning a
         result whose status is not ``converged``.
@@ -60,7 +66,12 @@ class SolverSettings:
     line_search_steps: int = 20
     stability_check: bool = True
     max_solves_per_step: int = 200
+    predictor: str = "parabola"
     raise_on_failure: bool = False
+
+    def __post_init__(self):
+        if self.predictor not in ("parabola", "secant"):
+            raise ValueError(f"predictor = {self.predictor!r}: choose 'parabola' or 'secant'")
 
 
 @dataclass(frozen=True)

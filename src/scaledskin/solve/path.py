@@ -68,10 +68,6 @@ def _leave_unstable(problem, result, settings):
     return result, False
 
 
-#: degree of the predictor's extrapolation through the last states (1: the secant)
-PREDICTOR_ORDER = 2
-
-
 def _extrapolate(history: list[PathPoint], t: float) -> np.ndarray:
     ts = [p.t for p in history]
     out = np.zeros_like(history[-1].q)
@@ -84,16 +80,20 @@ def _extrapolate(history: list[PathPoint], t: float) -> np.ndarray:
     return out
 
 
-def _predict(history: list[PathPoint], t: float) -> np.ndarray:
-    """Predictor for the state at ``t``: Lagrange extrapolation of the last states, the
+def _predict(history: list[PathPoint], t: float, kind: str) -> np.ndarray:
+    """Predictor for the state at ``t`` (``kind``: ``"secant"`` or ``"parabola"``, see
+    :class:`~.newton.SolverSettings`): Lagrange extrapolation of the last states, the
     secant through two, a parabola through three (third-order error in the step, so most
     steps converge in two Newton iterations instead of three). The parabola is used only
-    as a correction of the secant, never larger than half the secant's own move: near a
-    contact onset or a fold of the path it would overshoot."""
+    where the path is smooth: never while a contact is active (an onset or a release is a
+    kink of the path, and a parabola across it starts Newton deep in a penetration, whose
+    tangent is indefinite), and only as a correction of the secant no larger than half the
+    secant's own move."""
     if len(history) == 1:
         return history[0].q
     secant = _extrapolate(history[-2:], t)
-    if len(history) == 2:
+    if (kind == "secant" or len(history) == 2
+            or any(_contact_count(p.evaluation) for p in history[-3:])):
         return secant
     parabola = _extrapolate(history[-3:], t)
     move = np.abs(secant - history[-1].q).max()
@@ -157,7 +157,7 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
         while (targets[k] - points[-1].t) * np.sign(nominal) > 1e-12 * abs(nominal):
             h = np.sign(nominal) * min(abs(h), abs(targets[k] - points[-1].t))
             t = points[-1].t + h
-            result = _solve(problem, _predict(history, t), t, settings)
+            result = _solve(problem, _predict(history, t, settings.predictor), t, settings)
             if not budget.spend(result):
                 return end(Status.STEP_LIMIT, f"step budget spent near t = {t:.6g} "
                            f"({settings.max_solves_per_step} solves per step)")
@@ -182,8 +182,7 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,
                                     stable))
             # an extrapolation across a switch overshoots: start the history anew
-            history = ([points[-1]] if bifurcated else history[-(PREDICTOR_ORDER):]
-                       + [points[-1]])
+            history = [points[-1]] if bifurcated else history[-2:] + [points[-1]]
             verdict = stop(points[-1]) if stop is not None else None
             if verdict:
                 return end(verdict, f"{verdict} at t = {t:.6g}")
