@@ -21,9 +21,29 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
 
-bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet openseespy
-	$(BIN)/python benchmarks/bench_bare_strip.py
+# The benchmark runs in its own environment: OpenSeesPy 3.8 (the peer) loads on Python 3.12,
+# not on the project's 3.11. BENCH_PYTHON=/path/to/python3.12 overrides the search below;
+# BENCH_ARGS="--quick" or "--only B1,B2" are passed to benchmarks/run.py.
+BENCH_VENV := .venv-bench
+BENCH_STAMP := $(BENCH_VENV)/.installed
+ifeq ($(origin BENCH_PYTHON), undefined)
+BENCH_PYTHON := $(shell for p in python3.12 $$(pyenv root 2>/dev/null)/versions/3.12*/bin/python3.12; do \
+	"$$p" -c '' >/dev/null 2>&1 && { command -v "$$p"; break; }; done)
+endif
+
+$(BENCH_STAMP): pyproject.toml
+	@test -n "$(BENCH_PYTHON)" || { echo "make bench: no working Python 3.12 (tried python3.12 and \
+	\$$(pyenv root)/versions/3.12*/bin/python3.12); OpenSeesPy 3.8 needs one. Set BENCH_PYTHON=." >&2; exit 2; }
+	$(BENCH_PYTHON) -m venv $(BENCH_VENV)
+	$(BENCH_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(BENCH_VENV)/bin/python -m pip install --quiet -e ".[bench]" "openseespy>=3.8"
+	@$(BENCH_VENV)/bin/python -c "import openseespy.opensees" >/dev/null 2>&1 || { echo "make bench: \
+	openseespy does not load in $(BENCH_VENV) ($(BENCH_PYTHON)); on Debian/Ubuntu: apt-get install -y \
+	libblas3 liblapack3" >&2; exit 2; }
+	touch $(BENCH_STAMP)
+
+bench: $(BENCH_STAMP)
+	$(BENCH_VENV)/bin/python benchmarks/run.py $(BENCH_ARGS)
 
 clean:
 	rm -rf $(VENV) results

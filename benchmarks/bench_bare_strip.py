@@ -1,6 +1,6 @@
 """Bare-strip compression: scaledskin against OpenSeesPy, same problem, one run.
 
-    .venv/bin/python benchmarks/bench_bare_strip.py [--elements 40 --steps 100 --repeat 3]
+    .venv-bench/bin/python benchmarks/bench_bare_strip.py [--elements 40 --steps 100 --repeat 3]
 
 Both codes solve the same discrete problem: the clamped strip (E = 4.5 MPa, L = 50 mm,
 t = 1.4 mm, w = 10 mm) meshed with the same 2-node co-rotational Euler-Bernoulli beams on
@@ -14,8 +14,9 @@ in the same equal steps, with Newton-Raphson to the same residual tolerance. The
 3. times both (best of ``--repeat``; model construction included, imports excluded) and
    prints the ratio scaledskin / OpenSees.
 
-Exit status: 0 when everything agrees (or when openseespy is not installed: the benchmark
-is skipped with a message), 1 when a check fails, 3 when scaledskin cannot run.
+Exit status: 0 when everything agrees, 1 when a check fails, 2 when openseespy cannot be
+imported, 3 when scaledskin cannot run. The suite (``benchmarks/run.py``, ``make bench``)
+runs this case as B1 with interleaved CPU timing; this script is the single-case tool.
 
 Default imperfection: ``kappa_star = 1e-2``, not the paper's 1e-4. With 1e-4 and 100 equal
 steps OpenSees's plain Newton does not find the buckled branch (it lands on a higher
@@ -230,11 +231,12 @@ def main(argv: list[str] | None = None) -> int:
     ok, info = opensees_available()
     if not ok:
         print(
-            f"SKIP: openseespy is not importable ({info}).\n"
-            "  install: apt-get install -y libblas3 liblapack3 && "
-            ".venv/bin/python -m pip install openseespy"
+            f"ERROR: openseespy is not importable ({info}).\n"
+            "  `make bench` builds .venv-bench (Python 3.12, openseespy 3.8); run this script "
+            "with .venv-bench/bin/python",
+            file=sys.stderr,
         )
-        return 0
+        return 2
     opensees_version = info
 
     problem = StripProblem(

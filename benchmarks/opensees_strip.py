@@ -128,21 +128,13 @@ class StripResult:
     settings: OpenSeesSettings = field(default_factory=OpenSeesSettings)
 
 
-def run_opensees(
-    problem: StripProblem, settings: OpenSeesSettings | None = None, record_energy: bool = False
-) -> StripResult:
-    """Build the model and run the compression; wall time includes model construction.
+def _build(ops, problem: StripProblem, s: OpenSeesSettings):
+    """The model, its end-shortening pattern (1) and the analysis options; no integrator.
 
-    ``record_energy``: also record the strain energy (sum over elements of
-    ``0.5 q . v`` from the basic forces and deformations, exact for the elastic element).
-    Off for timed runs.
+    Returns (reference node coordinates, number of nodes, left, right and mid node tags).
     """
-    import openseespy.opensees as ops
-
-    s = settings or OpenSeesSettings()
     if problem.elements % 2:
         raise ValueError("use an even number of elements so that a node sits at mid-span")
-    t0 = time.perf_counter()
     ops.wipe()
     ops.model("basic", "-ndm", 2, "-ndf", 3)
     xy = arc_nodes(problem.length, problem.kappa_star, problem.elements)
@@ -179,6 +171,28 @@ def run_opensees(
     else:
         ops.test(s.test, s.tolerance, s.max_iterations, 0)
     ops.algorithm(s.algorithm)
+    return xy, n, left, right, mid
+
+
+def _strain_energy(ops, n: int) -> float:
+    return sum(0.5 * float(np.dot(ops.basicForce(e), ops.basicDeformation(e)))
+               for e in range(1, n))
+
+
+def run_opensees(
+    problem: StripProblem, settings: OpenSeesSettings | None = None, record_energy: bool = False
+) -> StripResult:
+    """Build the model and run the compression; wall time includes model construction.
+
+    ``record_energy``: also record the strain energy (sum over elements of
+    ``0.5 q . v`` from the basic forces and deformations, exact for the elastic element).
+    Off for timed runs.
+    """
+    import openseespy.opensees as ops
+
+    s = settings or OpenSeesSettings()
+    t0 = time.perf_counter()
+    xy, n, left, right, mid = _build(ops, problem, s)
     dd = problem.end_shortening / problem.steps
     if s.control == "sp":
         ops.integrator("LoadControl", 1.0 / problem.steps)
@@ -205,9 +219,7 @@ def run_opensees(
         force[step] = ops.nodeReaction(left, 1)
         mid_v[step] = ops.nodeDisp(mid, 2)
         if energy is not None:
-            energy[step] = sum(
-                0.5 * float(np.dot(ops.basicForce(e), ops.basicDeformation(e))) for e in range(1, n)
-            )
+            energy[step] = _strain_energy(ops, n)
         done = step + 1
     seconds = time.perf_counter() - t0
     final_y = xy[:, 1] + np.array([ops.nodeDisp(i, 2) for i in range(1, n + 1)])
@@ -224,6 +236,92 @@ def run_opensees(
         seconds=seconds,
         settings=s,
     )
+
+
+@dataclass
+class ProbeResult:
+    """A displacement-controlled probe of the mid-node's y after the compression."""
+
+    delta_T: np.ndarray  # mid-node y displacement from the reference arc (mm), sorted
+    F_T: np.ndarray  # transverse force on the mid-node (N, +y): the load factor
+    energy: np.ndarray | None  # strain energy (N mm) per state, when recorded
+    start: float  # mid-node y displacement after the compression (mm)
+    energy_start: float  # strain energy after the compression (N mm), when recorded
+    iterations: np.ndarray  # Newton iterations per step, all steps
+    steps: int  # analysis steps in all (compression, outward, back, across)
+    status: str
+
+
+def run_opensees_probe(
+    problem: StripProblem,
+    across_steps: int,
+    outward_steps: int,
+    reach: float = 1.4,
+    settings: OpenSeesSettings | None = None,
+    record_energy: bool = False,
+) -> ProbeResult:
+    """The landscape probe of the bare strip in OpenSees.
+
+    Compress as :func:`run_opensees` (``sp`` + LoadControl, ``problem.steps`` steps to
+    ``problem.end_shortening``), hold the end (``loadConst``), and drive the mid-node's y
+    with ``integrator DisplacementControl`` (a unit transverse load on the mid-node whose
+    load factor is ``F_T``): from its compressed value ``v0`` out to ``reach v0`` in
+    ``outward_steps`` steps, then back and across to ``-reach v0`` with the same step,
+    ``outward_steps + across_steps`` steps (the way back repeats the outward states and is
+    not recorded). Targets and steps are those of scaledskin's landscape when
+    ``outward_steps = max(4, int(n (reach - 1) / (2 reach)))`` and
+    ``across_steps = int(n (1 + reach) / (2 reach))``. One compression instead of two.
+
+    Plain Newton stays on the branch it is on (the symmetric one for the bare strip) and
+    does not switch at a bifurcation.
+    """
+    import openseespy.opensees as ops
+
+    s = settings or OpenSeesSettings()
+    if s.control != "sp":
+        raise ValueError("the probe compresses with control='sp'")
+    xy, n, left, right, mid = _build(ops, problem, s)
+    ops.integrator("LoadControl", 1.0 / problem.steps)
+    ops.analysis("Static")
+    iters: list[int] = []
+    for step in range(1, problem.steps + 1):
+        if ops.analyze(1) != 0:
+            ops.wipe()
+            return ProbeResult(np.zeros(0), np.zeros(0), None, math.nan, math.nan,
+                               np.array(iters), step, f"compression failed at step {step}")
+        iters.append(ops.testIter())
+    v0 = ops.nodeDisp(mid, 2)
+    u0 = _strain_energy(ops, n) if record_energy else math.nan
+    ops.loadConst("-time", 0.0)  # the end shortening stays as it is
+    ops.timeSeries("Linear", 2)
+    ops.pattern("Plain", 2, 2)
+    ops.load(mid, 0.0, 1.0, 0.0)
+    delta, force, energy = [v0], [0.0], [u0]
+    status = "converged"
+    step_size = (reach - 1.0) * v0 / outward_steps
+    plan = [(outward_steps, step_size, True), (outward_steps, -step_size, False),
+            (across_steps, -(1.0 + reach) * v0 / across_steps, True)]
+    steps = problem.steps
+    for count, size, record in plan:
+        ops.integrator("DisplacementControl", mid, 2, size)
+        ops.analysis("Static")
+        for _ in range(count):
+            steps += 1
+            if ops.analyze(1) != 0:
+                status = f"probe failed at step {steps} (delta_T = {delta[-1]:.4g} mm)"
+                break
+            iters.append(ops.testIter())
+            if record:
+                delta.append(ops.nodeDisp(mid, 2))
+                force.append(ops.getLoadFactor(2))
+                energy.append(_strain_energy(ops, n) if record_energy else math.nan)
+        if status != "converged":
+            break
+    ops.wipe()
+    order = np.argsort(delta, kind="stable")
+    return ProbeResult(np.asarray(delta)[order], np.asarray(force)[order],
+                       np.asarray(energy)[order] if record_energy else None, v0, u0,
+                       np.array(iters), steps, status)
 
 
 def half_waves(result: StripResult) -> int:

@@ -15,7 +15,7 @@ body pairs: the natural order, or a reverse Cuthill-McKee order of the DOF block
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse
@@ -63,14 +63,14 @@ class TangentLayout:
     position: np.ndarray
     order: np.ndarray | None
     kd: int
+    size: int = field(init=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "size", int((self.position >= 0).sum()))
 
     def empty(self) -> np.ndarray:
         """A zero band (kd + 1, m), Fortran-ordered as LAPACK takes it."""
         return np.zeros((self.kd + 1, self.size), order="F")
-
-    @property
-    def size(self) -> int:
-        return int((self.position >= 0).sum())
 
 
 def _span(position: np.ndarray, dofs: np.ndarray) -> int:

@@ -17,6 +17,8 @@ import numpy as np
 import scipy.linalg
 from scipy.linalg import lapack
 
+from .. import _threads  # noqa: F401  (single-threaded BLAS for the core, see _threads)
+
 __all__ = ["Band", "Cholesky", "cholesky", "lowest_mode", "scaled", "shifted",
            "solve_indefinite"]
 

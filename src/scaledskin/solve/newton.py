@@ -177,9 +177,12 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
         Start, with prescribed DOFs at their values.
     settings : SolverSettings
     """
+    if problem.compiled is not None:  # the same solve, compiled whole, where it can
+        result = problem.compiled.newton(problem, q0, settings)
+        if result is not None:
+            return result
     free, scale, energy_scale = problem.free, problem.scale, problem.energy_scale
-    is_free = np.zeros(len(q0), dtype=np.bool_)
-    is_free[free] = True
+    is_free = problem.is_free
     s_free = scale[free]
     tolerance = settings.residual_tolerance
     q = q0.copy()

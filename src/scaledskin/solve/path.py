@@ -17,6 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from . import linalg
 from .minimize import descend
@@ -29,13 +30,15 @@ __all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
 
 @dataclass(frozen=True)
 class PathPoint:
-    """One converged state: parameter ``t``, DOFs ``q``, its ``evaluation``."""
+    """One converged state: parameter ``t``, DOFs ``q``, its ``evaluation``, the Newton
+    iterations it took, whether its tangent is positive definite, its contact count."""
 
     t: float
     q: np.ndarray
     evaluation: object
     iterations: int
     stable: bool
+    contacts: int = 0
 
 
 @dataclass(frozen=True)
@@ -68,16 +71,22 @@ def _leave_unstable(problem, result, settings):
     return result, False
 
 
-def _extrapolate(history: list[PathPoint], t: float) -> np.ndarray:
-    ts = [p.t for p in history]
-    out = np.zeros_like(history[-1].q)
-    for i, p in enumerate(history):
-        weight = 1.0
-        for j, tj in enumerate(ts):
-            if j != i:
-                weight *= (t - tj) / (ts[i] - tj)
-        out += weight * p.q
-    return out
+@njit(cache=True)
+def _extrapolations(q0, q1, q2, t0, t1, t2, t):
+    """The secant through (t1, q1), (t2, q2) and the parabola through all three, at ``t``;
+    returns the parabola where it corrects the secant by at most half the secant's move
+    from ``q2``, else the secant."""
+    a = (t - t2) / (t1 - t2)  # Lagrange weights of the secant: a q1 + (1 - a) q2
+    w0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2))
+    w1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2))
+    w2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1))
+    secant = a * q1 + (1.0 - a) * q2
+    parabola = w0 * q0 + w1 * q1 + w2 * q2
+    move, correction = 0.0, 0.0
+    for i in range(q2.shape[0]):
+        move = max(move, abs(secant[i] - q2[i]))
+        correction = max(correction, abs(parabola[i] - secant[i]))
+    return parabola if correction <= 0.5 * move else secant
 
 
 def _predict(history: list[PathPoint], t: float, kind: str) -> np.ndarray:
@@ -91,13 +100,13 @@ def _predict(history: list[PathPoint], t: float, kind: str) -> np.ndarray:
     secant's own move."""
     if len(history) == 1:
         return history[0].q
-    secant = _extrapolate(history[-2:], t)
+    p1, p2 = history[-2], history[-1]
     if (kind == "secant" or len(history) == 2
-            or any(_contact_count(p.evaluation) for p in history[-3:])):
-        return secant
-    parabola = _extrapolate(history[-3:], t)
-    move = np.abs(secant - history[-1].q).max()
-    return parabola if np.abs(parabola - secant).max() <= 0.5 * move else secant
+            or any(p.contacts for p in history[-3:])):
+        a = (t - p2.t) / (p1.t - p2.t)
+        return a * p1.q + (1.0 - a) * p2.q
+    p0 = history[-3]
+    return _extrapolations(p0.q, p1.q, p2.q, p0.t, p1.t, p2.t, t)
 
 
 def _contact_count(evaluation) -> int:
@@ -142,7 +151,8 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
             status = Status.DIVERGED if first.finite else Status.NONFINITE
             return end(status, f"no equilibrium at the start t = {targets[0]:.6g}")
         points.append(PathPoint(float(targets[0]), first.q, first.evaluation,
-                                first.iterations, _is_stable(first)))
+                                first.iterations, _is_stable(first),
+                                _contact_count(first.evaluation)))
         return _follow(problem, targets, settings, progress, stop, points, state, budget, end)
     except KeyboardInterrupt:
         return end(Status.INTERRUPTED, f"interrupted after {len(points)} states")
@@ -169,8 +179,8 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                                f"{consecutive} step cuts")
                 continue
             stable = _is_stable(result)  # reported even when not acted upon
-            same_contacts = (_contact_count(result.evaluation)
-                             == _contact_count(points[-1].evaluation))
+            contacts = _contact_count(result.evaluation)
+            same_contacts = contacts == points[-1].contacts
             if result.started_unstable and stable and settings.stability_check and same_contacts:
                 # the descent already left the lost branch (a contact onset, which also
                 # makes the predicted tangent indefinite, is not a bifurcation)
@@ -180,7 +190,7 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                 result, stable = _leave_unstable(problem, result, settings)
                 state["bifurcations"].append(float(t))
             points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,
-                                    stable))
+                                    stable, _contact_count(result.evaluation)))
             # an extrapolation across a switch overshoots: start the history anew
             history = [points[-1]] if bifurcated else history[-2:] + [points[-1]]
             verdict = stop(points[-1]) if stop is not None else None

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -37,6 +38,10 @@ class Problem:
     bias : callable, optional
         ``bias(q)``, a vector whose projection on an unstable eigenvector picks the side of
         a branch switch.
+    compiled : optional
+        An object whose ``newton(problem, q0, settings)`` runs the solve of
+        :func:`.newton.newton` compiled whole and returns its result, or None to hand the
+        step back (see :mod:`scaledskin.studies.fast_newton`).
     """
 
     evaluate: Callable
@@ -46,3 +51,11 @@ class Problem:
     scale: np.ndarray
     energy_scale: float
     bias: Callable | None = None
+    compiled: object | None = None
+
+    @cached_property
+    def is_free(self) -> np.ndarray:
+        """(n,) bool, True at the free DOFs."""
+        mask = np.zeros(len(self.scale), dtype=np.bool_)
+        mask[self.free] = True
+        return mask

@@ -15,14 +15,21 @@ import numpy as np
 from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
+from ..model.compiled import compiled_potential
 from ..model.energy import energy, evaluate
 from ..solve.newton import SolverSettings
 from ..solve.path import PathResult, follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyFailed
+from .fast_newton import CompiledNewton
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
 
 __all__ = ["CompressionResult", "compress", "critical_force"]
+
+
+def _compiled(model: Model) -> CompiledNewton | None:
+    potential = compiled_potential(model)
+    return None if potential is None else CompiledNewton(potential)
 
 
 def compression_problem(model: Model) -> Problem:
@@ -47,6 +54,7 @@ def compression_problem(model: Model) -> Problem:
         scale=model.dof_scale,
         energy_scale=model.energy_scale,
         bias=lambda q: imperfection,
+        compiled=_compiled(model),
     )
 
 

@@ -1,0 +1,161 @@
+"""The Newton solve compiled whole, for a model whose potential is compiled.
+
+:func:`scaledskin.solve.newton.newton` is the reference: :func:`newton_kernel` runs exactly
+its iteration (the same direction, step cap, energy-only Armijo line search with its
+round-off rule, measures and convergence test) in one compiled call on the model's
+compiled potential (:mod:`scaledskin.model.compiled`), so a path step costs one call
+instead of a dozen Python-level calls per iteration. It covers the common case only and
+*hands the step back* (the Python Newton then solves it from the same start) as soon as it
+meets anything else: a tangent that is not positive definite (the shifted step and the
+eigenpair), a step that does not descend, a non-finite value, or an active contact (whose
+couplings change the tangent's layout). So every result is the Python Newton's, to
+round-off (tested).
+
+It lives here, where the model and the solver meet, because it calls both directly:
+numba caches compiled code on disk only for functions that call other compiled functions
+by name, not for functions handed in as arguments.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..model.compiled import potential_energy, potential_terms
+from ..solve.fast import CONVERGED, HANDOVER, NOT_CONVERGED, band_cholesky, band_solve
+from ..solve.newton import MAX_STEP, NewtonResult, _measures
+
+__all__ = ["CompiledNewton", "newton_kernel"]
+
+
+@njit(cache=True)
+def _evaluate(data, q, n, kd, m):
+    gradient = np.zeros(n)
+    band = np.zeros((m, kd + 1)).T  # Fortran order, as the Python path stores it
+    parts = potential_terms(data, q, gradient, band)
+    return parts, gradient, band
+
+
+@njit(cache=True)
+def _scaled_residual(gradient, free, scale, level):
+    worst = 0.0
+    for k in range(free.shape[0]):
+        worst = max(worst, abs(gradient[free[k]] * scale[free[k]]))
+    return worst / level
+
+
+@njit(cache=True)
+def newton_kernel(data, q0, free, is_free, scale, energy_scale, kd, m,
+                  tolerance, increment_tolerance, max_iterations, line_search_steps,
+                  max_step):
+    """One Newton solve; see the module docstring. Returns ``(code, q, parts, gradient,
+    band, iterations, residual, definite)`` with ``code`` one of :data:`CONVERGED`,
+    :data:`NOT_CONVERGED`, :data:`HANDOVER` and ``definite`` -1 (no factorisation), 0 or 1.
+    """
+    n = q0.shape[0]
+    empty = np.zeros(0)
+    q = q0.copy()
+    parts, gradient, band = _evaluate(data, q, n, kd, m)
+    if parts[2] > 0.0:
+        return HANDOVER, q, parts, gradient, band, 0, np.inf, -1
+    total = parts[0] + parts[1]
+    level, residual, within = _measures(gradient, is_free, free, scale, energy_scale, q,
+                                        empty, tolerance)
+    definite = -1
+    s_free = scale[free]
+    for iteration in range(max_iterations + 1):
+        if not (np.isfinite(residual) and np.isfinite(total)):
+            return HANDOVER, q, parts, gradient, band, iteration, residual, definite
+        if iteration == max_iterations:
+            break
+        if iteration == 0 and residual <= 1e-3 * tolerance:
+            return CONVERGED, q, parts, gradient, band, 0, residual, -1
+        factor = np.empty((m, kd + 1)).T  # a Fortran-ordered copy
+        factor[:, :] = band
+        if band_cholesky(factor) != 0:
+            return HANDOVER, q, parts, gradient, band, iteration, residual, 0
+        definite = 1
+        dq = band_solve(factor, -gradient[free])
+        size = 0.0
+        for k in range(dq.shape[0]):
+            if not np.isfinite(dq[k]):
+                return HANDOVER, q, parts, gradient, band, iteration, residual, definite
+            size = max(size, abs(dq[k] / s_free[k]))
+        if size > max_step:  # a near-singular tangent: keep the step physical
+            dq *= max_step / size
+            size = max_step
+        diagonal = band[0].copy()
+        slope = 0.0
+        for k in range(dq.shape[0]):
+            slope += gradient[free[k]] * dq[k]
+        if not slope < 0.0:
+            return HANDOVER, q, parts, gradient, band, iteration, residual, definite
+        # energy-only Armijo line search, as newton._line_search
+        step, best_energy, best_step = 1.0, np.inf, -1.0
+        found, evaluated = False, False
+        trial = q
+        for _ in range(line_search_steps):
+            trial = q.copy()
+            for k in range(dq.shape[0]):
+                trial[free[k]] += step * dq[k]
+            e = potential_energy(data, trial)
+            if np.isfinite(e) and e <= total + 1e-4 * step * slope:
+                found = True
+                break
+            if np.isfinite(e) and e < best_energy:
+                best_energy, best_step = e, step
+            noise = 1e-12 * (abs(total) + abs(e)) + 1e-300
+            if np.isfinite(e) and e - total <= noise:
+                t_parts, t_gradient, t_band = _evaluate(data, trial, n, kd, m)
+                if t_parts[2] > 0.0:
+                    return HANDOVER, q, parts, gradient, band, iteration, residual, definite
+                if _scaled_residual(t_gradient, free, scale, level) < residual:
+                    found, evaluated = True, True
+                    parts, gradient, band = t_parts, t_gradient, t_band
+                    break
+            step *= 0.5
+        if not found:
+            if best_step < 0.0:
+                step = 0.0
+                trial = q.copy()
+            else:
+                step = best_step
+                trial = q.copy()
+                for k in range(dq.shape[0]):
+                    trial[free[k]] += step * dq[k]
+        q = trial
+        if not evaluated:
+            parts, gradient, band = _evaluate(data, q, n, kd, m)
+        if parts[2] > 0.0:
+            return HANDOVER, q, parts, gradient, band, iteration, residual, definite
+        total = parts[0] + parts[1]
+        level, residual, within = _measures(gradient, is_free, free, scale, energy_scale, q,
+                                            diagonal, tolerance)
+        if within and step * size <= increment_tolerance:
+            return CONVERGED, q, parts, gradient, band, iteration + 1, residual, definite
+    return NOT_CONVERGED, q, parts, gradient, band, max_iterations, residual, definite
+
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledNewton:
+    """The compiled solve of one model (``potential``: its
+    :class:`~scaledskin.model.compiled.CompiledPotential`), as the solver's problems carry
+    it (:attr:`scaledskin.solve.problem.Problem.compiled`)."""
+
+    potential: object
+
+    def newton(self, problem, q0: np.ndarray, settings) -> NewtonResult | None:
+        """The solve of :func:`~scaledskin.solve.newton.newton`, or None when handed back."""
+        c = self.potential
+        code, q, parts, gradient, band, iterations, residual, definite = newton_kernel(
+            c.data, q0, problem.free, problem.is_free, problem.scale, problem.energy_scale,
+            c.kd, c.size, settings.residual_tolerance, settings.increment_tolerance,
+            settings.max_iterations, settings.line_search_steps, MAX_STEP)
+        if code == HANDOVER:
+            return None
+        return NewtonResult(q, c.evaluation(parts, gradient, band), code == CONVERGED,
+                            int(iterations), float(residual), False,
+                            None if definite < 0 else bool(definite))
