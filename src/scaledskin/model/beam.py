@@ -19,7 +19,7 @@ through the rigid-body map (:mod:`.rigid`) of the node or body it is tied to.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
@@ -30,22 +30,23 @@ __all__ = ["BeamSet", "beam_energy", "beam_energy_gradient_hessian"]
 
 
 @njit(cache=True)
-def _local(x1, y1, t1, x2, y2, t2, l0, beta0):
+def _local(x1, y1, t1, x2, y2, t2, l0, c0, s0):
+    """Chord length, direction cosines, stretch and local end rotations; ``c0, s0`` the
+    cosine and sine of the reference chord angle ``beta0``."""
     dx, dy = x2 - x1, y2 - y1
     length = np.hypot(dx, dy)
     c, s = dx / length, dy / length
     # measure the chord rotation from the reference chord, not incrementally: no drift
-    c0, s0 = np.cos(beta0), np.sin(beta0)
     alpha = np.arctan2(s * c0 - c * s0, c * c0 + s * s0)
     return length, c, s, length - l0, t1 - alpha, t2 - alpha
 
 
 @njit(cache=True)
-def _element(x, l0, beta0, ea, ei, g, h, want_h, v):
+def _element(x, l0, c0, s0, ea, ei, g, h, want_h, v):
     """Energy of one element at node coordinates ``x`` (6,); fills ``g`` (6,) and, when
     ``want_h``, ``h`` (6, 6) = ``V^T C V`` with the rows ``V = [r, z, b1, b2]``; ``v``
     (4, 6) is scratch."""
-    length, c, s, u, t1, t2 = _local(x[0], x[1], x[2], x[3], x[4], x[5], l0, beta0)
+    length, c, s, u, t1, t2 = _local(x[0], x[1], x[2], x[3], x[4], x[5], l0, c0, s0)
     k_ax, k_b = ea / l0, 2.0 * ei / l0
     axial = k_ax * u
     m1 = k_b * (2.0 * t1 + t2)
@@ -95,7 +96,7 @@ def beam_energy(q, l0, beta0, ea, ei):
     out = np.empty(q.shape[0])
     for e in range(q.shape[0]):
         _, _, _, u, t1, t2 = _local(q[e, 0], q[e, 1], q[e, 2], q[e, 3], q[e, 4], q[e, 5],
-                                    l0[e], beta0[e])
+                                    l0[e], np.cos(beta0[e]), np.sin(beta0[e]))
         out[e] = 0.5 * ea[e] / l0[e] * u * u + 2.0 * ei[e] / l0[e] * (t1 * t1 + t1 * t2
                                                                         + t2 * t2)
     return out
@@ -117,8 +118,8 @@ def beam_energy_gradient_hessian(q, l0, beta0, ea, ei):
     energy, gradient, hessian = np.empty(n), np.empty((n, 6)), np.empty((n, 6, 6))
     v = np.empty((4, 6))
     for e in range(n):
-        energy[e] = _element(q[e], l0[e], beta0[e], ea[e], ei[e], gradient[e], hessian[e],
-                             True, v)
+        energy[e] = _element(q[e], l0[e], np.cos(beta0[e]), np.sin(beta0[e]), ea[e], ei[e],
+                             gradient[e], hessian[e], True, v)
     return energy, gradient, hessian
 
 
@@ -127,26 +128,31 @@ def _ends(q, dofs, offsets, e, x, o):
     """Node coordinates ``x`` (6,) of element ``e`` through the rigid map, and the current
     offsets ``o`` (4,) of its ends."""
     for k in range(2):
-        px, py, ox, oy = place(q[dofs[e, 3 * k]], q[dofs[e, 3 * k + 1]],
-                               q[dofs[e, 3 * k + 2]], offsets[e, k, 0], offsets[e, k, 1])
-        x[3 * k], x[3 * k + 1], x[3 * k + 2] = px, py, q[dofs[e, 3 * k + 2]]
+        i = 3 * k
+        if offsets[e, k, 0] == 0.0 and offsets[e, k, 1] == 0.0:  # a free node or a clamp
+            x[i], x[i + 1], x[i + 2] = q[dofs[e, i]], q[dofs[e, i + 1]], q[dofs[e, i + 2]]
+            o[2 * k] = o[2 * k + 1] = 0.0
+            continue
+        px, py, ox, oy = place(q[dofs[e, i]], q[dofs[e, i + 1]], q[dofs[e, i + 2]],
+                               offsets[e, k, 0], offsets[e, k, 1])
+        x[i], x[i + 1], x[i + 2] = px, py, q[dofs[e, i + 2]]
         o[2 * k], o[2 * k + 1] = ox, oy
 
 
 @njit(cache=True)
-def _set_energy(q, dofs, offsets, l0, beta0, ea, ei):
+def _set_energy(q, dofs, offsets, l0, c0, s0, ea, ei):
     total = 0.0
     x, o = np.empty(6), np.empty(4)
     for e in range(dofs.shape[0]):
         _ends(q, dofs, offsets, e, x, o)
-        _, _, _, u, t1, t2 = _local(x[0], x[1], x[2], x[3], x[4], x[5], l0[e], beta0[e])
+        _, _, _, u, t1, t2 = _local(x[0], x[1], x[2], x[3], x[4], x[5], l0[e], c0[e], s0[e])
         total += 0.5 * ea[e] / l0[e] * u * u + 2.0 * ei[e] / l0[e] * (t1 * t1 + t1 * t2
                                                                         + t2 * t2)
     return total
 
 
 @njit(cache=True)
-def _set_terms(q, dofs, offsets, l0, beta0, ea, ei, want_h):
+def _set_terms(q, dofs, offsets, l0, c0, s0, ea, ei, want_h):
     n = dofs.shape[0]
     g = np.zeros((n, 6))
     h = np.zeros((n, 6, 6)) if want_h else np.zeros((n, 0, 0))
@@ -154,7 +160,7 @@ def _set_terms(q, dofs, offsets, l0, beta0, ea, ei, want_h):
     total = 0.0
     for e in range(n):
         _ends(q, dofs, offsets, e, x, o)
-        total += _element(x, l0[e], beta0[e], ea[e], ei[e], g[e], h[e], want_h, v)
+        total += _element(x, l0[e], c0[e], s0[e], ea[e], ei[e], g[e], h[e], want_h, v)
         for k in range(2):
             if offsets[e, k, 0] != 0.0 or offsets[e, k, 1] != 0.0:
                 pull_back(g[e], h[e], 3 * k, o[2 * k], o[2 * k + 1])
@@ -162,7 +168,7 @@ def _set_terms(q, dofs, offsets, l0, beta0, ea, ei, want_h):
 
 
 @njit(cache=True)
-def _set_add(q, dofs, offsets, l0, beta0, ea, ei, position, gradient, band):
+def _set_add(q, dofs, offsets, l0, c0, s0, ea, ei, position, gradient, band):
     """:func:`_set_terms` scattered straight into ``gradient`` (n_dof,) and the lower
     ``band`` (kd + 1, m) at the band ``position`` of each DOF (-1: prescribed); an empty
     band means no Hessian. Returns the energy."""
@@ -173,7 +179,7 @@ def _set_add(q, dofs, offsets, l0, beta0, ea, ei, position, gradient, band):
     total = 0.0
     for e in range(dofs.shape[0]):
         _ends(q, dofs, offsets, e, x, o)
-        total += _element(x, l0[e], beta0[e], ea[e], ei[e], g, h, want_h, v)
+        total += _element(x, l0[e], c0[e], s0[e], ea[e], ei[e], g, h, want_h, v)
         for k in range(2):
             if offsets[e, k, 0] != 0.0 or offsets[e, k, 1] != 0.0:
                 pull_back(g, h, 3 * k, o[2 * k], o[2 * k + 1])
@@ -209,22 +215,28 @@ class BeamSet:
     ea: np.ndarray
     ei: np.ndarray
     kind: str = "beam"
+    cos0: np.ndarray = field(init=False, repr=False)
+    sin0: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "cos0", np.cos(self.beta0))
+        object.__setattr__(self, "sin0", np.sin(self.beta0))
 
     def energy(self, q: np.ndarray) -> float:
         """Strain energy of all beams, force length."""
-        return float(_set_energy(q, self.dofs, self.offsets, self.l0, self.beta0, self.ea,
+        return float(_set_energy(q, self.dofs, self.offsets, self.l0, self.cos0, self.sin0, self.ea,
                                  self.ei))
 
     def energy_gradient_hessian(self, q: np.ndarray, with_hessian: bool = True):
         """Energy (float), gradient (n_e, 6) and Hessian (n_e, 6, 6) on the set's DOFs."""
-        return _set_terms(q, self.dofs, self.offsets, self.l0, self.beta0, self.ea, self.ei,
+        return _set_terms(q, self.dofs, self.offsets, self.l0, self.cos0, self.sin0, self.ea, self.ei,
                           with_hessian)
 
     def add_to(self, q: np.ndarray, position: np.ndarray, gradient: np.ndarray,
                band: np.ndarray) -> float:
         """Add the gradient and (for a non-empty ``band``) the tangent into the assembled
         arrays in place (see :func:`.tangent.add_terms`); returns the energy."""
-        return _set_add(q, self.dofs, self.offsets, self.l0, self.beta0, self.ea, self.ei,
+        return _set_add(q, self.dofs, self.offsets, self.l0, self.cos0, self.sin0, self.ea, self.ei,
                         position, gradient, band)
 
     def coordinates(self, q: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ __all__ = ["CompiledPotential", "compiled_potential", "potential_energy", "poten
 
 @njit(cache=True)
 def _contact_energy(data, q):
-    (_, _, _, _, _, _, _, _, _, body_dofs, poly_ref, poly_length, body_first_poly,
+    (_, _, _, _, _, _, _, _, _, _, body_dofs, poly_ref, poly_length, body_first_poly,
      body_modulus, law, _) = data
     if body_dofs.shape[0] < 2:
         return 0.0
@@ -39,8 +39,8 @@ def _contact_energy(data, q):
 @njit(cache=True)
 def potential_energy(data, q):
     """Total potential at ``q`` (force length), contact included."""
-    dofs, offsets, l0, beta0, ea, ei, probe_dofs, probe_offset, probe_k = data[:9]
-    total = _set_energy(q, dofs, offsets, l0, beta0, ea, ei)
+    dofs, offsets, l0, c0, s0, ea, ei, probe_dofs, probe_offset, probe_k = data[:10]
+    total = _set_energy(q, dofs, offsets, l0, c0, s0, ea, ei)
     for k in range(probe_dofs.shape[0]):
         total += _probe_terms(q, probe_dofs[k], probe_offset[k], probe_k[k], False)[0]
     return total + _contact_energy(data, q)
@@ -51,9 +51,9 @@ def potential_terms(data, q, gradient, band):
     """Fill ``gradient`` (zeroed, n_dof) and ``band`` (zeroed, kd + 1, m; empty: no
     tangent). Returns ``(membrane energy, probe energy, contact energy)``; a positive
     contact energy means a contact is active and the derivatives lack it."""
-    dofs, offsets, l0, beta0, ea, ei, probe_dofs, probe_offset, probe_k = data[:9]
-    position = data[15]
-    u_m = _set_add(q, dofs, offsets, l0, beta0, ea, ei, position, gradient, band)
+    dofs, offsets, l0, c0, s0, ea, ei, probe_dofs, probe_offset, probe_k = data[:10]
+    position = data[16]
+    u_m = _set_add(q, dofs, offsets, l0, c0, s0, ea, ei, position, gradient, band)
     u_p = 0.0
     want_h = band.shape[1] > 0
     for k in range(probe_dofs.shape[0]):
@@ -105,7 +105,7 @@ def compiled_potential(model) -> CompiledPotential | None:
         contact = (np.zeros((0, 3), dtype=np.int64), np.zeros((0, 4, 2)), np.zeros(0),
                    np.zeros(1, dtype=np.int64), np.zeros(0), np.ones(5))
     layout = model.layouts.base
-    data = (beams.dofs, beams.offsets, beams.l0, beams.beta0, beams.ea, beams.ei,
+    data = (beams.dofs, beams.offsets, beams.l0, beams.cos0, beams.sin0, beams.ea, beams.ei,
             probe_dofs, probe_offset, probe_k, *contact, layout.position)
 
     def evaluation(parts, gradient, band):

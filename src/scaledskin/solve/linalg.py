@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.sparse.linalg
 from scipy.linalg import lapack
 
 from .. import _threads  # noqa: F401  (single-threaded BLAS for the core, see _threads)
@@ -85,11 +86,74 @@ def scaled(matrix, scale: np.ndarray) -> Band:
     return Band(band, matrix.order)
 
 
+#: up to this many unknowns the lowest eigenpair comes from LAPACK's banded eigensolver
+#: (``dsbevx``, cost ~ m^2 kd: 0.5 ms at 117 unknowns, 250 ms at 1,400 with kd = 30);
+#: above, from shift-invert Lanczos on the band Cholesky (cost ~ m kd^2)
+DIRECT_EIGEN_LIMIT = 160
+
+
 def lowest_mode(matrix) -> tuple[float, np.ndarray]:
     """Lowest eigenvalue and its unit eigenvector (caller's order)."""
-    values, vectors = scipy.linalg.eig_banded(matrix.band, lower=True, select="i",
-                                              select_range=(0, 0), check_finite=False)
-    return float(values[0]), _from_band(vectors[:, 0], matrix.order)
+    band = matrix.band
+    if band.shape[1] <= DIRECT_EIGEN_LIMIT:
+        values, vectors = scipy.linalg.eig_banded(band, lower=True, select="i",
+                                                  select_range=(0, 0), check_finite=False)
+        value, vector = float(values[0]), vectors[:, 0]
+    else:
+        value, vector = _lowest_by_lanczos(band)
+    return value, _from_band(vector, matrix.order)
+
+
+def _below_lowest(band: np.ndarray):
+    """A shift ``sigma`` below the lowest eigenvalue, within a factor of two of it where it
+    is negative, and the Cholesky factor of ``A - sigma I``: bisection, in powers of two,
+    on whether the shifted matrix factorises (each test costs one band Cholesky)."""
+    factor, info = lapack.dpbtrf(band, lower=1)
+    if info == 0:
+        return 0.0, factor
+    m, kd = band.shape[1], band.shape[0] - 1
+    radius = np.zeros(m)  # Gershgorin: the off-diagonal absolute row sums
+    for d in range(1, kd + 1):
+        radius[:m - d] += np.abs(band[d, :m - d])
+        radius[d:] += np.abs(band[d, :m - d])
+    high = max(float(np.max(radius - band[0])), 1e-300) * (1.0 + 1e-8)
+    low = high * 2.0 ** -60  # not positive definite below (the factorisation failed at 0)
+    best = None
+    while high > 2.0 * low:
+        mid = np.sqrt(low * high)
+        shifted_band = band.copy()
+        shifted_band[0] += mid
+        factor, info = lapack.dpbtrf(shifted_band, lower=1)
+        if info == 0:
+            high, best = mid, factor
+        else:
+            low = mid
+    if best is None:
+        shifted_band = band.copy()
+        shifted_band[0] += high
+        best, _ = lapack.dpbtrf(shifted_band, lower=1)
+    return -high, best
+
+
+def _lowest_by_lanczos(band: np.ndarray) -> tuple[float, np.ndarray]:
+    """The lowest eigenpair by shift-invert Lanczos (ARPACK, :func:`scipy.sparse.linalg.eigsh`)
+    about a shift below it, the inverse applied by the band Cholesky; a fixed start vector
+    keeps the result the same from run to run."""
+    m = band.shape[1]
+    sigma, factor = _below_lowest(band)
+
+    def matvec(x):
+        return scipy.linalg.blas.dsbmv(band.shape[0] - 1, 1.0, band, np.ravel(x), lower=1)
+
+    def solve(x):
+        return lapack.dpbtrs(factor, np.ravel(x), lower=1)[0]
+
+    operator = scipy.sparse.linalg.LinearOperator((m, m), matvec=matvec, dtype=float)
+    inverse = scipy.sparse.linalg.LinearOperator((m, m), matvec=solve, dtype=float)
+    values, vectors = scipy.sparse.linalg.eigsh(operator, k=1, sigma=sigma, which="LM",
+                                                OPinv=inverse, v0=np.ones(m), tol=0.0)
+    vector = vectors[:, 0]
+    return float(values[0]), vector / np.linalg.norm(vector)
 
 
 def solve_indefinite(matrix, rhs: np.ndarray) -> np.ndarray | None:
