@@ -28,8 +28,8 @@ LANDSCAPE_STAR = 0.1
 LANDSCAPE_STEPS = 120
 REACH = 1.4
 #: OpenSees's compression before the probe: 40 steps of 0.125 mm. scaledskin's landscape
-#: compresses in max(20, 200 delta_L*) = 20 steps (twice: the design and the bare strip
-#: for U0); with 20 steps of 0.25 mm OpenSees's plain Newton stays near the straight path
+#: compresses in max(20, 200 delta_L*) = 20 steps (for a bare design that state is also
+#: U0's); with 20 steps of 0.25 mm OpenSees's plain Newton stays near the straight path
 #: (mid deflection -0.002 L) or fails at 160 elements, with 25-30 it may buckle to the
 #: wrong side or into mode 3. 40 is the smallest round count that gives mode I on the
 #: imperfection's side at 40 and 160 elements.
@@ -184,16 +184,21 @@ def _bare_design(n: int):
 
 
 def _ss_settings():
-    import scaledskin
+    import dataclasses
 
-    # the landscape's own PROBE_SETTINGS (max_cuts 5, max_iterations 20), at TOLERANCE
-    return scaledskin.SolverSettings(residual_tolerance=TOLERANCE, max_cuts=5,
-                                     max_iterations=20)
+    from scaledskin.studies.landscape import PROBE_SETTINGS
+
+    # the landscape's own PROBE_SETTINGS (max_cuts 5, max_iterations 20, secant), at TOLERANCE
+    return dataclasses.replace(PROBE_SETTINGS, residual_tolerance=TOLERANCE)
 
 
 def _run_ss_landscape(design, steps):
     import scaledskin
+    from scaledskin.studies import landscape
 
+    # U0 is cached per membrane within a process; every timed run computes its own, as a
+    # user's first landscape does
+    landscape._bare_mode_energy.cache_clear()
     return scaledskin.landscape(design, end_shortening_star=LANDSCAPE_STAR, steps=steps,
                                 settings=_ss_settings())
 
@@ -310,7 +315,7 @@ def b2(elements: list[int], steps: int = LANDSCAPE_STEPS, budget: float = 20.0,
             row.peer, row.ratio = "OpenSees does not converge", "-"
             row.verdict = "FAIL" if n in TARGET_ELEMENTS else "info"
         row.note = (f"{len(t['scaledskin'].seconds)} interleaved repetitions; scaledskin "
-                    f"compresses 2 x 20 steps (design, bare strip for U0), OpenSees 1 x "
+                    f"compresses in 20 steps (its mode I is U0), OpenSees in "
                     f"{OPENSEES_COMPRESSION_STEPS} and walks back over the {outward} outward "
                     "steps")
         if info:

@@ -13,6 +13,7 @@ equilibrium, and records a bifurcation. Failure is a status with every converged
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -160,12 +161,14 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
 
 def _follow(problem, targets, settings, progress, stop, points, state, budget, end):
     history = [points[0]]  # the states since the last branch switch, for the predictor
+    targets = [float(t) for t in targets]
     for k in range(1, len(targets)):
         nominal = targets[k] - targets[k - 1]
+        sign = math.copysign(1.0, nominal)
         h = nominal
         consecutive = 0
-        while (targets[k] - points[-1].t) * np.sign(nominal) > 1e-12 * abs(nominal):
-            h = np.sign(nominal) * min(abs(h), abs(targets[k] - points[-1].t))
+        while (targets[k] - points[-1].t) * sign > 1e-12 * abs(nominal):
+            h = sign * min(abs(h), abs(targets[k] - points[-1].t))
             t = points[-1].t + h
             result = _solve(problem, _predict(history, t, settings.predictor), t, settings)
             if not budget.spend(result):
@@ -189,15 +192,17 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if bifurcated:
                 result, stable = _leave_unstable(problem, result, settings)
                 state["bifurcations"].append(float(t))
-            points.append(PathPoint(float(t), result.q, result.evaluation, result.iterations,
-                                    stable, _contact_count(result.evaluation)))
+            if bifurcated:
+                contacts = _contact_count(result.evaluation)
+            points.append(PathPoint(t, result.q, result.evaluation, result.iterations, stable,
+                                    contacts))
             # an extrapolation across a switch overshoots: start the history anew
             history = [points[-1]] if bifurcated else history[-2:] + [points[-1]]
             verdict = stop(points[-1]) if stop is not None else None
             if verdict:
                 return end(verdict, f"{verdict} at t = {t:.6g}")
             if consecutive == 0:
-                h = np.sign(nominal) * min(2.0 * abs(h), abs(nominal))
+                h = sign * min(2.0 * abs(h), abs(nominal))
             consecutive = 0
         if progress is not None:
             progress(k)

@@ -222,7 +222,10 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     delta_l = end_shortening_star * length
     start = compress(design, to=delta_l, steps=_compression_steps(end_shortening_star),
                      settings=settings)
-    u0 = bare_mode_energy(design, end_shortening_star, settings)
+    if not design.scales and design.bond is None and start.status is Status.CONVERGED:
+        u0 = float(start.energy[-1])  # a bare design's own mode I is its U0
+    else:
+        u0 = bare_mode_energy(design, end_shortening_star, settings)
     model = start.model
     _, problem = probe_problem(model, delta_l)
     y0 = model.midpoint.position(model.q_ref)[1]
