@@ -1,6 +1,6 @@
 """Unit tests of the compiled contact kernel against the numpy reference and finite differences.
 
-Expected values come from the reference implementation (:mod:`scaledskin.model.contact_assembly`
+Expected values come from the reference implementation (``tests/contact_reference.py``
 over :mod:`scaledskin.model.contact`), from finite differences of the kernel's own energy
 and gradient, or from the geometry of the configuration; never from the kernel's output.
 """
@@ -13,10 +13,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import scaledskin
+from contact_reference import _candidates, contact_energy, contact_terms
 from scaledskin.model import contact_kernel as ck
 from scaledskin.model.assembly import build_model
 from scaledskin.model.contact import bounding_boxes_overlap, polygons_at
-from scaledskin.model.contact_assembly import _candidates, contact_energy, contact_terms
 
 pytestmark = pytest.mark.unit
 

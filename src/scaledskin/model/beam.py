@@ -229,8 +229,8 @@ class BeamSet:
 
     def energy_gradient_hessian(self, q: np.ndarray, with_hessian: bool = True):
         """Energy (float), gradient (n_e, 6) and Hessian (n_e, 6, 6) on the set's DOFs."""
-        return _set_terms(q, self.dofs, self.offsets, self.l0, self.cos0, self.sin0, self.ea, self.ei,
-                          with_hessian)
+        return _set_terms(q, self.dofs, self.offsets, self.l0, self.cos0, self.sin0, self.ea,
+                          self.ei, with_hessian)
 
     def add_to(self, q: np.ndarray, position: np.ndarray, gradient: np.ndarray,
                band: np.ndarray) -> float:

@@ -6,7 +6,8 @@ model without contact-dependent layout decisions: beams, the probe spring and th
 report whether a contact is active; the compiled Newton
 (:mod:`scaledskin.studies.fast_newton`) hands the step back to the Python Newton as soon
 as one is (contacts change the band's layout, see :mod:`.tangent`), so everything the fast
-path returns is what :func:`.energy.evaluate` would have given. Bonded designs have no compiled potential.
+path returns is what :func:`.energy.evaluate` would have given. Bonded designs have no
+compiled potential.
 
 ``data`` is the tuple built by :func:`compiled_potential`.
 """

@@ -66,6 +66,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .geometry import rotation
+
 C1 = 1.1
 """Contact-law prefactor fitted in the paper (dimensionless)."""
 C2 = 0.23
@@ -120,12 +122,6 @@ class BodyContact(NamedTuple):
 
 
 # --------------------------------------------------------------------------- geometry
-
-
-def rotation(theta: float) -> np.ndarray:
-    """Rotation matrix ``R(theta)``, (2, 2), for ``theta`` in rad."""
-    c, s = np.cos(theta), np.sin(theta)
-    return np.array([[c, -s], [s, c]])
 
 
 def polygons_at(q_b: np.ndarray, polys_ref: Sequence[np.ndarray]) -> list[np.ndarray]:

@@ -3,9 +3,9 @@
 Contract
 --------
 This module reproduces, on fixed-shape arrays and without Python objects in the loops, the
-semantics of :func:`.contact_assembly.contact_terms` / :func:`.contact_assembly.contact_energy`
-(which call :func:`.contact.pair_energy_gradient_hessian` / :func:`.contact.pair_energy` per
-pair of bodies): the same penetrating vertices, penetrated edges, regularised law, energies,
+semantics of :func:`.contact.pair_energy_gradient_hessian` / :func:`.contact.pair_energy`
+summed over every candidate pair of bodies (the numpy reference, ``tests/contact_reference.py``):
+the same penetrating vertices, penetrated edges, regularised law, energies,
 gradients, exact Hessians and contact records, in the same order, equal up to round-off.
 
 Packed data (built once per model, :func:`pack_bodies`; ``n_b`` rigid bodies, clamps
@@ -54,12 +54,13 @@ import numba
 import numpy as np
 
 from .contact import FACING_TOLERANCE
+from .rigid import place
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
     from .assembly import Body, Model
-    from .contact_assembly import BodyContact
+    from .contact import BodyContact
 
 __all__ = [
     "FLOAT_COLUMNS",
@@ -109,13 +110,10 @@ def body_boxes(q, body_dofs, poly_ref, body_first_poly):
     boxes = np.empty((n_b, 4))
     for b in range(n_b):
         x, y, th = q[body_dofs[b, 0]], q[body_dofs[b, 1]], q[body_dofs[b, 2]]
-        c, s = np.cos(th), np.sin(th)
         lo_x, lo_y, hi_x, hi_y = np.inf, np.inf, -np.inf, -np.inf
         for p in range(body_first_poly[b], body_first_poly[b + 1]):
             for v in range(_N_V):
-                v0, v1 = poly_ref[p, v, 0], poly_ref[p, v, 1]
-                px = v0 * c + v1 * (-s) + x
-                py = v0 * s + v1 * c + y
+                px, py, _, _ = place(x, y, th, poly_ref[p, v, 0], poly_ref[p, v, 1])
                 lo_x, hi_x = min(lo_x, px), max(hi_x, px)
                 lo_y, hi_y = min(lo_y, py), max(hi_y, py)
         boxes[b, 0], boxes[b, 1], boxes[b, 2], boxes[b, 3] = lo_x, lo_y, hi_x, hi_y
@@ -250,12 +248,10 @@ def _geometry(q, body_dofs, poly_ref, body_first_poly, pairs):
         if not used[b]:
             continue
         x, y, th = q[body_dofs[b, 0]], q[body_dofs[b, 1]], q[body_dofs[b, 2]]
-        c, s = np.cos(th), np.sin(th)
         for p in range(body_first_poly[b], body_first_poly[b + 1]):
-            for v in range(_N_V):
-                v0, v1 = poly_ref[p, v, 0], poly_ref[p, v, 1]
-                cur[p, v, 0] = v0 * c + v1 * (-s) + x  # as p @ R.T + x
-                cur[p, v, 1] = v0 * s + v1 * c + y
+            for v in range(_N_V):  # the rigid map of the vertex (:mod:`.rigid`)
+                cur[p, v, 0], cur[p, v, 1], _, _ = place(x, y, th, poly_ref[p, v, 0],
+                                                         poly_ref[p, v, 1])
             for e in range(_N_V):
                 nxt = (e + 1) % _N_V
                 t0 = cur[p, nxt, 0] - cur[p, e, 0]
@@ -393,7 +389,7 @@ def contact_energy_only(q, body_dofs, poly_ref, poly_length, body_first_poly, bo
 
     Returns
     -------
-    float, force * length; :func:`.contact_assembly.contact_energy` for these pairs
+    float, force * length; the sum of :func:`.contact.pair_energy` for these pairs
     """
     _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization)
     cur, nrm, box = _geometry(q, body_dofs, poly_ref, body_first_poly, pairs)
@@ -438,7 +434,8 @@ def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, b
     floats : (m, 6) float64, columns :data:`FLOAT_COLUMNS`
 
     Scattering ``grad[k]`` and ``hess[k]`` onto ``body_dofs[pairs[k]].ravel()`` gives what
-    :func:`.contact_assembly.contact_terms` adds into the global arrays.
+    the per-pair loop over :func:`.contact.pair_energy_gradient_hessian` adds into the
+    global arrays.
     """
     _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization)
     n_c = pairs.shape[0]
@@ -611,9 +608,9 @@ class ContactTable(NamedTuple):
         return self.floats[:, 4:6]
 
     def body_contacts(self) -> tuple[BodyContact, ...]:
-        """The records as :class:`.contact.BodyContact` objects, as
-        :func:`.contact_assembly.contact_terms` returns them (a Python loop: for reports,
-        not for the solver's inner loop)."""
+        """The records as :class:`.contact.BodyContact` objects, as the per-pair functions
+        of :mod:`.contact` give them (a Python loop: for reports, not for the solver's inner
+        loop)."""
         from .contact import BodyContact, ContactRecord
 
         kinds = {1: "sharp", 2: "flat"}

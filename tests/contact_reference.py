@@ -1,4 +1,7 @@
-"""Scale-to-scale contact summed over every pair of rigid bodies (broad and narrow phase).
+"""The numpy reference of the compiled contact kernel: contact summed over every pair of
+rigid bodies with the per-pair functions of :mod:`scaledskin.model.contact` (the code the
+model used before :mod:`scaledskin.model.contact_kernel`; the kernel's tests compare with it).
+
 
 Broad phase: one axis-aligned box per body around all its current scales; every pair of
 bodies whose boxes overlap goes to the narrow phase (:mod:`.contact`), neighbours or not.
@@ -10,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .assembly import Model
-from .contact import (
+from scaledskin.model.assembly import Model
+from scaledskin.model.contact import (
     BodyContact,
     bounding_boxes_overlap,
     pair_energy,
