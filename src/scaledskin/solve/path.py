@@ -116,10 +116,11 @@ def _contact_count(evaluation) -> int:
 
 
 class _Budget:
-    """Newton solves left to a path (``max_solves_per_step`` per requested step)."""
+    """Newton solves left to a path: ``max_solves_per_step`` per requested step, plus the
+    solve of the start."""
 
     def __init__(self, settings: SolverSettings, steps: int):
-        self.left = settings.max_solves_per_step * max(1, steps)
+        self.left = settings.max_solves_per_step * max(1, steps) + 1
         self.iterations = 0
 
     def spend(self, result: NewtonResult) -> bool:

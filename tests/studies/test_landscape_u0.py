@@ -1,0 +1,68 @@
+"""``U0``, the landscape's energy unit: the bare membrane's mode I energy, computed once per
+membrane (:func:`scaledskin.studies.landscape.bare_mode_energy`)."""
+
+import numpy as np
+import pytest
+
+import scaledskin
+from scaledskin.studies import landscape as landscape_module
+from scaledskin.studies.landscape import PROBE_SETTINGS, _compression_steps, bare_mode_energy
+
+pytestmark = pytest.mark.unit
+
+# end shortenings no other test uses, so the first landscape at ONCE_STAR cannot find its
+# U0 cached, whatever the order the tests run in
+ONCE_STAR = 0.0437
+STAR = 0.0441
+STEPS = 6
+
+
+def _with_scales(design, count, gap):
+    """The design's membrane and imperfection with other scales."""
+    return scaledskin.design_from_dict({
+        "membrane": design.membrane.model_dump(),
+        "imperfection": design.imperfection.model_dump(),
+        "scales": [{"face": "top", "count": count, "thickness": 2.5, "gap": gap,
+                    "contact_modulus": 3000.0}]})
+
+
+def test_u0_is_computed_once_per_membrane(paper_experiment):
+    other = _with_scales(paper_experiment, 4, 1.0)
+    assert other.membrane == paper_experiment.membrane
+    assert other.scales != paper_experiment.scales
+    info = landscape_module._bare_mode_energy.cache_info
+    before = info()
+    first = scaledskin.landscape(paper_experiment, end_shortening_star=ONCE_STAR, steps=STEPS)
+    middle = info()
+    second = scaledskin.landscape(other, end_shortening_star=ONCE_STAR, steps=STEPS)
+    after = info()
+    assert middle.misses == before.misses + 1  # computed for the first design
+    assert after.misses == middle.misses  # not again for the second
+    assert after.hits == middle.hits + 1  # reused
+    assert first.U0 == second.U0
+
+
+def test_u0_is_the_energy_of_the_bare_compression(paper_experiment, paper_strip):
+    result = scaledskin.landscape(paper_experiment, end_shortening_star=STAR, steps=STEPS)
+    # the bare strip of the same membrane compressed to the same shortening, explicitly,
+    # with the landscape's own settings and its documented number of steps
+    assert paper_strip.membrane == paper_experiment.membrane
+    assert paper_strip.imperfection == paper_experiment.imperfection
+    assert paper_strip.mesh == paper_experiment.mesh
+    bare = scaledskin.compress(paper_strip, to=STAR * paper_strip.membrane.length,
+                               steps=_compression_steps(STAR), settings=PROBE_SETTINGS)
+    assert bare.status == "converged"
+    assert result.U0 == pytest.approx(float(bare.energy[-1]), rel=1e-12)
+    # and the function itself agrees, for the scaled and the bare design alike
+    assert bare_mode_energy(paper_experiment, STAR, PROBE_SETTINGS) == result.U0
+    assert bare_mode_energy(paper_strip, STAR, PROBE_SETTINGS) == result.U0
+
+
+def test_u0_of_a_bare_landscape_is_its_own_compression(paper_strip):
+    result = scaledskin.landscape(paper_strip, end_shortening_star=STAR, steps=STEPS)
+    bare = scaledskin.compress(paper_strip, to=STAR * paper_strip.membrane.length,
+                               steps=_compression_steps(STAR), settings=PROBE_SETTINGS)
+    assert result.U0 == pytest.approx(float(bare.energy[-1]), rel=1e-12)
+    # U* = U / U0 is 1 at the start mode I, a state of the sweep (the bare strip is its own
+    # bare design; the probe there carries no load, so re-solving it moves U by round-off)
+    assert np.abs(result.U_star - 1.0).min() < 1e-6
