@@ -20,7 +20,7 @@ def plot(result: scaledskin.CompressionResult, out: Path = Path("out/bare_strip"
     """Write the usual files; print F_cr beside the clamped Euler load."""
     print(f"F_cr = {result.critical_force:.4f} N, Euler 4 pi^2 EI / L^2 = "
           f"{result.design.membrane.euler_load:.4f} N")
-    return result.save(out)
+    return scaledskin.save(result, out)
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ def plot(result: scaledskin.CompressionResult, out: Path = Path("out/intrados"))
     """Write the files, the curvature profile at 6 mm, and print the contact onsets."""
     print(f"mode {result.mode}: first contact at delta_L = {result.first_contact_delta_L}, "
           f"all gaps closed at {result.all_closed_delta_L}")
-    return result.save(out, profile_at=6.0)
+    return scaledskin.save(result, out, profile_at=6.0)
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ def plot(result: scaledskin.LandscapeResult, out: Path = Path("out/mode_two")) -
     for mode in result.modes:
         print(f"{mode.kind:>3} at delta_T* = {mode.delta_T_star:+.3f}: U* = {mode.U_star:.2f}, "
               f"{'stable' if mode.stable else 'unstable'}")
-    return result.save(out)
+    return scaledskin.save(result, out)
 
 
 if __name__ == "__main__":

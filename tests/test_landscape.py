@@ -14,17 +14,11 @@ of the C branch the test compares ``delta_T*`` at given ``F_T*`` instead, and ``
 given ``delta_T*`` only farther out (0.21, 0.22), where the shift matters less.
 """
 
-import csv
-import json
-from pathlib import Path
-
 import numpy as np
 import pytest
-from click.testing import CliRunner
 from scipy.integrate import cumulative_trapezoid
 
 import scaledskin
-from scaledskin.cli import main
 from scaledskin.paper.designs import bare_strip
 from scaledskin.validation import elastica
 
@@ -34,9 +28,6 @@ E, LENGTH, AREA, SECOND = 4.5, 50.0, 14.0, 10 * 1.4**3 / 12
 EI = E * SECOND
 STAR = 0.1
 DELTA_L = STAR * LENGTH
-ROOT = Path(__file__).resolve().parents[1]
-STRIP = ROOT / "examples" / "paper_strip.toml"
-PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 S_POINTS = (-0.15, -0.1, -0.05, 0.05, 0.1, 0.15)
 # the symmetric branch of the elastica is continued through these targets in order (its own
 # continuation step is too coarse once the strip goes into tension, beyond delta_T* ~ 0.216)
@@ -174,51 +165,6 @@ def test_the_bare_landscape_is_mirror_symmetric(result):
     # (the force at the bifurcation) where F_T* crosses zero
     scale = np.max(np.abs(f[np.abs(t) < 0.18]))
     assert np.all(np.abs(f_plus + f_minus) <= 0.01 * np.maximum(np.abs(f_plus), scale))
-
-
-# --------------------------------------------------------------------------- CLI
-
-
-@pytest.fixture(scope="module")
-def cli_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("landscape") / "out"
-    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(out),
-                                    "--steps", "60"], catch_exceptions=False)
-    return run, out
-
-
-def test_cli_landscape_writes_its_files(cli_run):
-    run, out = cli_run
-    assert run.exit_code == 0, run.output + run.stderr
-    with open(out / "landscape.csv", newline="") as handle:
-        rows = list(csv.DictReader(handle))
-    assert rows
-    for column in ("delta_T_star", "F_T_star", "U_star", "n_contacts"):
-        assert column in rows[0]
-    t = np.array([float(r["delta_T_star"]) for r in rows])
-    assert np.all(np.diff(t) > 0)
-    summary = json.loads((out / "modes.json").read_text())
-    assert summary["jammed"] is False
-    kinds = [m["kind"] for m in summary["modes"]]
-    assert kinds == ["I", "II", "I"]
-    for mode in summary["modes"]:
-        for key in ("kind", "delta_T_star", "U_star", "stable", "barriers"):
-            assert key in mode
-    assert [m["stable"] for m in summary["modes"]] == [True, False, True]
-    assert isinstance(summary["bifurcations"], list) and summary["bifurcations"]
-    for bifurcation in summary["bifurcations"]:
-        assert isinstance(bifurcation["delta_T_star"], float)
-    for figure in ("landscape.png", "shapes.png"):
-        assert (out / figure).read_bytes()[:8] == PNG_MAGIC
-
-
-def test_cli_rejects_a_bad_end_shortening(tmp_path):
-    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(tmp_path / "o"),
-                                    "--end-shortening-star", "0.9"], catch_exceptions=False)
-    assert run.exit_code != 0
-    assert "--end-shortening-star" in run.stderr
-    assert "0.9" in run.stderr and "(0, 0.5)" in run.stderr
-    assert not (tmp_path / "o").exists()
 
 
 def test_energy_consistency_on_the_stable_mode_two_design():

@@ -4,43 +4,58 @@ The public API::
 
     design = scaledskin.load_design("design.toml")      # or scaledskin.design_from_dict({...})
     result = scaledskin.compress(design, to=6.0, steps=120)
-    result.save("out/")
+    scaledskin.save(result, "out/")                     # CSV, JSON and figures
 """
 
 from ._version import __version__ as __version__
+from .design import Bond as Bond
+from .design import Contact as Contact
+from .design import Design as Design
+from .design import DesignError as DesignError
+from .design import Imperfection as Imperfection
+from .design import Membrane as Membrane
+from .design import Mesh as Mesh
+from .design import ScaleGroup as ScaleGroup
+from .design import design_from_dict as design_from_dict
+from .design import load_design as load_design
+from ._threads import set_blas_threads as set_blas_threads
+from .solve.newton import SolverSettings as SolverSettings
+from .solve.status import Status as Status
+from .solve.status import StudyFailed as StudyFailed
+from .studies.compression import CompressionResult as CompressionResult
+from .studies.compression import compress as compress
+from .studies.landscape import LandscapeResult as LandscapeResult
+from .studies.landscape import landscape as landscape
 
-from .design import (  # noqa: E402
-    Bond as Bond,
-)
-from .design import (  # noqa: E402
-    Contact as Contact,
-)
-from .design import (  # noqa: E402
-    Design as Design,
-)
-from .design import (  # noqa: E402
-    DesignError as DesignError,
-)
-from .design import (  # noqa: E402
-    Imperfection as Imperfection,
-)
-from .design import (  # noqa: E402
-    Membrane as Membrane,
-)
-from .design import (  # noqa: E402
-    Mesh as Mesh,
-)
-from .design import (  # noqa: E402
-    ScaleGroup as ScaleGroup,
-)
-from .design import (  # noqa: E402
-    design_from_dict as design_from_dict,
-)
-from .design import (  # noqa: E402
-    load_design as load_design,
-)
-from .solve.newton import SolverSettings as SolverSettings  # noqa: E402
-from .studies.compression import CompressionResult as CompressionResult  # noqa: E402
-from .studies.compression import compress as compress  # noqa: E402
-from .studies.landscape import LandscapeResult as LandscapeResult  # noqa: E402
-from .studies.landscape import landscape as landscape  # noqa: E402
+
+def save(result: CompressionResult | LandscapeResult, directory, **options):
+    """Write every file of a study result into ``directory`` (created if needed).
+
+    A compression writes ``compression.csv``, ``contacts.csv``, ``summary.json``,
+    ``compression.png`` and ``shapes.png`` (option ``profile_at``: end shortening, length
+    units, at which to add ``curvature.csv``, ``hinge_curvature.csv`` and
+    ``curvature.png``); a landscape writes ``landscape.csv``, ``modes.json``,
+    ``landscape.png`` and ``shapes.png``.
+
+    Parameters
+    ----------
+    result : CompressionResult or LandscapeResult
+        What :func:`compress` or :func:`landscape` returned.
+    directory : str or Path
+    **options
+        ``profile_at`` (compression only).
+
+    Returns
+    -------
+    Path
+        ``directory``.
+
+    Raises
+    ------
+    TypeError
+        ``result`` is neither kind of result, or an option does not apply to it.
+    """
+    # the face (files, matplotlib) loads only when something is written
+    from .face.io import save as save_result
+
+    return save_result(result, directory, **options)

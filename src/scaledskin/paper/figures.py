@@ -1,34 +1,99 @@
-"""One function per figure of the paper: run the studies, write the figure and its data,
-return the findings (SPEC.md P1-P11) with the tool's own numbers."""
+"""One function per figure of the paper: run its studies and return a :class:`Figure`,
+the findings (SPEC.md P1-P11) with the tool's own numbers, the results to write and the
+landscape panels to draw. Nothing here writes a file; :mod:`scaledskin.face.reproduce`
+does, under the output directory::
+
+    {saved.folder}/         each result's files (scaledskin.save)
+    {panel.name}.png        each panel's landscapes drawn together
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 
-from ..plot import landscape_curves
-from ..studies.compression import compress
+from ..studies.compression import CompressionResult, compress
 from ..studies.landscape import PROBE_SETTINGS, LandscapeResult, landscape
 from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
 
-__all__ = ["FIGURES"]
+__all__ = ["FIGURES", "Figure", "LandscapePanel", "Saved"]
 
 STEPS = 120  # probe steps per landscape (resolution 0.0045 in delta_T*)
 JAM_STEPS = 60  # for the one-face studies, where several designs jam
 
 
-def _landscapes(out: Path, name: str, designs: dict, title: str,
-                steps: int = STEPS) -> dict[str, LandscapeResult]:
-    results = {}
-    for label, design in designs.items():
-        result = landscape(design, 0.1, steps=steps, settings=PROBE_SETTINGS)
-        result.save(out / name / label.replace(" ", "_").replace("/", "_").replace("=", ""))
-        results[label] = result
-    landscape_curves(list(results.values()), out / f"{name}.png", labels=list(results),
-                     title=title)
-    return results
+@dataclass(frozen=True)
+class Saved:
+    """A study result to be written into its own folder.
+
+    Attributes
+    ----------
+    folder : str
+        Path relative to the output directory, e.g. ``"fig5/bare"``.
+    result : CompressionResult or LandscapeResult
+    profile_at : float or None
+        Compression only: end shortening (length units) of the curvature profile files.
+    """
+
+    folder: str
+    result: CompressionResult | LandscapeResult
+    profile_at: float | None = None
+
+
+@dataclass(frozen=True)
+class LandscapePanel:
+    """Landscapes drawn together as ``{name}.png`` (figures 5-7, 9, 10 of the paper).
+
+    Attributes
+    ----------
+    name : str
+        Figure name, also the folder of the landscapes' own files.
+    title : str
+    results : dict of str to LandscapeResult
+        Label (legend entry) to result, in drawing order.
+    """
+
+    name: str
+    title: str
+    results: dict[str, LandscapeResult]
+
+    def folder(self, label: str) -> str:
+        """Folder of one landscape's files: ``"fig6/N_s3"`` for label ``"N_s=3"``."""
+        return f"{self.name}/" + label.replace(" ", "_").replace("/", "_").replace("=", "")
+
+
+@dataclass(frozen=True)
+class Figure:
+    """What one figure of the paper computed.
+
+    Attributes
+    ----------
+    findings : tuple of Finding
+        The paper's statements beside the tool's numbers.
+    saved : tuple of Saved
+        Every result to write, the panels' landscapes included.
+    panels : tuple of LandscapePanel
+        The landscape figures to draw.
+    """
+
+    findings: tuple[Finding, ...]
+    saved: tuple[Saved, ...] = ()
+    panels: tuple[LandscapePanel, ...] = ()
+
+
+def _figure(findings: list[Finding], saved: tuple[Saved, ...] = (),
+            panels: tuple[LandscapePanel, ...] = ()) -> Figure:
+    """A :class:`Figure` whose ``saved`` also lists every landscape of its panels."""
+    from_panels = tuple(Saved(p.folder(label), r) for p in panels for label, r in p.results.items())
+    return Figure(tuple(findings), saved + from_panels, panels)
+
+
+def _landscapes(name: str, designs: dict, title: str, steps: int = STEPS) -> LandscapePanel:
+    results = {label: landscape(design, 0.1, steps=steps, settings=PROBE_SETTINGS)
+               for label, design in designs.items()}
+    return LandscapePanel(name, title, results)
 
 
 def _mode(result: LandscapeResult, kind: str, near: float = 0.0):
@@ -60,25 +125,24 @@ def _ii_verdict(result: LandscapeResult) -> str:
     return f"stable (barrier {barrier:.2f} U0)" if barrier > 0 else "unstable"
 
 
-def fig2b(out: Path) -> list[Finding]:
+def fig2b() -> Figure:
     """Figure 2b: force against end shortening of the bare strip (P1)."""
     design = bare_strip()
     result = compress(design, to=0.2 * design.membrane.length, steps=100)
-    result.save(out / "fig2b_bare_compression")
     euler, f_cr = design.membrane.euler_load, result.critical_force
     ok = f_cr is not None and abs(f_cr / euler - 1) < 0.01
-    return [Finding("P1", "bare strip critical force F_cr (N)",
-                    f"4 pi^2 EI / L_m^2 = {euler:.3f}", f"{f_cr:.4f} ({f_cr / euler - 1:+.2%})",
-                    ok, "" if ok else "knee of the computed curve differs by more than 1 %")]
+    return _figure([Finding("P1", "bare strip critical force F_cr (N)",
+                            f"4 pi^2 EI / L_m^2 = {euler:.3f}",
+                            f"{f_cr:.4f} ({f_cr / euler - 1:+.2%})", ok,
+                            "" if ok else "knee of the computed curve differs by more than 1 %")],
+                   saved=(Saved("fig2b_bare_compression", result),))
 
 
-def fig4(out: Path) -> list[Finding]:
+def fig4() -> Figure:
     """Figures 4c, 4d: the scaled strip in modes Ie and Ii (P2-P4)."""
     bare = compress(bare_strip(), to=6.0, steps=120)
-    runs = {}
-    for mode, sign in (("Ie", 1.0), ("Ii", -1.0)):
-        runs[mode] = compress(paper_experiment(curvature_star=sign * 1e-4), to=6.0, steps=120)
-        runs[mode].save(out / f"fig4_{mode}", profile_at=6.0)
+    runs = {mode: compress(paper_experiment(curvature_star=sign * 1e-4), to=6.0, steps=120)
+            for mode, sign in (("Ie", 1.0), ("Ii", -1.0))}
     ratio = runs["Ie"].critical_force / bare.critical_force
     ii, ie = runs["Ii"], runs["Ie"]
     first, closed = ii.first_contact_delta_L, ii.all_closed_delta_L
@@ -89,7 +153,7 @@ def fig4(out: Path) -> list[Finding]:
     uniform = bool(np.all(k_ii > 0) and k_ii.max() / k_ii.min() < 2)
     localised = bool(np.sign(k_ie.min()) != np.sign(k_ie.max()))
     rigid = "rigid bonded segments: only 3.5 mm of membrane bends (docs/validation.md)"
-    return [
+    return _figure([
         Finding("P2", "critical force, scaled / bare", "about 3", f"{ratio:.1f}",
                 abs(ratio / 3 - 1) < 0.3, rigid),
         Finding("P3", "mode Ii first contact / all gaps closed (mm)", "1.2 / 4.2",
@@ -100,30 +164,32 @@ def fig4(out: Path) -> list[Finding]:
         Finding("P4", "curvature at delta_L = 6 mm", "Ii near-uniform, Ie localised",
                 f"Ii gaps {np.round(k_ii, 3).tolist()}; Ie {np.round(k_ie, 3).tolist()} (1/mm)",
                 uniform and localised),
-    ]
+    ], saved=tuple(Saved(f"fig4_{mode}", run, profile_at=6.0) for mode, run in runs.items()))
 
 
-def fig5(out: Path) -> list[Finding]:
+def fig5() -> Figure:
     """Figure 5: the bare strip's landscape (P5, P6)."""
-    result = _landscapes(out, "fig5", {"bare": bare_strip()}, "bare membrane")["bare"]
+    panel = _landscapes("fig5", {"bare": bare_strip()}, "bare membrane")
+    result = panel.results["bare"]
     mode_i = [m for m in result.modes if m.kind == "I"]
     mode_ii = _mode(result, "II")
     t_i = max(abs(m.delta_T_star) for m in mode_i) if mode_i else float("nan")
     bif = min((abs(b) for b in result.bifurcations), default=float("nan"))
     p6 = (len(mode_i) == 2 and all(m.stable for m in mode_i) and mode_ii is not None
           and not mode_ii.stable and abs(mode_ii.delta_T_star) < 1e-3)
-    return [
+    return _figure([
         Finding("P5", "bare: mode I delta_T*; C-to-S bifurcation", "-0.19; -0.18",
                 f"{-t_i:.3f}; {-bif:.3f}", abs(t_i - 0.19) < 0.01 and abs(bif - 0.18) < 0.01),
         Finding("P6", "bare landscape", "two stable mirrored I, unstable II at 0",
                 _describe(result), p6),
-    ]
+    ], panels=(panel,))
 
 
-def fig6(out: Path) -> list[Finding]:
+def fig6() -> Figure:
     """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
     designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15) for n in (3, 5, 6)}
-    results = _landscapes(out, "fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
+    panel = _landscapes("fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
+    results = panel.results
     parts, ok = [], True
     for label, r in results.items():
         ie, ii, two = _mode(r, "Ie", 0.2), _mode(r, "Ii", -0.2), _mode(r, "II")
@@ -135,52 +201,57 @@ def fig6(out: Path) -> list[Finding]:
             + (f", U*(Ie) {ie.U_star:.2f} vs U*(Ii) {ii.U_star:.2f}" if ie and ii else ""))
         if label == "N_s=3":
             ok &= touches == 0
-    return [Finding("P7", "one face, N_s = 3, 5, 6", "3: no contact; 5, 6: intrados energy "
-                    "rises, II shifts toward it, unstable, Ie lower than Ii", "; ".join(parts),
-                    ok and not any(r.jammed for r in results.values()),
-                    "where the probe jams, the rigid segments make the intrados side far "
-                    "stiffer than the paper's (see P2)")]
+    return _figure([Finding("P7", "one face, N_s = 3, 5, 6", "3: no contact; 5, 6: intrados "
+                            "energy rises, II shifts toward it, unstable, Ie lower than Ii",
+                            "; ".join(parts), ok and not any(r.jammed for r in results.values()),
+                            "where the probe jams, the rigid segments make the intrados side "
+                            "far stiffer than the paper's (see P2)")], panels=(panel,))
 
 
-def fig7(out: Path) -> list[Finding]:
+def fig7() -> Figure:
     """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
     t/L_m = 0.05, N_s varied (P8)."""
-    _landscapes(out, "fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05)
-                               for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
-                JAM_STEPS)
-    results = _landscapes(out, "fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01)
-                                         for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05",
-                          JAM_STEPS)
-    jammed = [label for label, r in results.items() if r.jammed]
-    return [Finding("P8", "one face, d* = 0.01, many short scales", "the stiffest design jams "
-                    "around Ie", f"jammed: {', '.join(jammed) or 'none'}",
-                    "N_s=9" in jammed, "" if len(jammed) == 1 else "the rigid-segment model "
-                    "jams the less stiff designs too (see P2)")]
+    a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05)
+                              for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
+                    JAM_STEPS)
+    b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01)
+                              for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05", JAM_STEPS)
+    jammed = [label for label, r in b.results.items() if r.jammed]
+    return _figure([Finding("P8", "one face, d* = 0.01, many short scales", "the stiffest "
+                            "design jams around Ie", f"jammed: {', '.join(jammed) or 'none'}",
+                            "N_s=9" in jammed, "" if len(jammed) == 1 else "the rigid-segment "
+                            "model jams the less stiff designs too (see P2)")], panels=(a, b))
 
 
-def fig9(out: Path) -> list[Finding]:
+def fig9() -> Figure:
     """Figure 9: t/L_m = 0.04, d/L_m = 0.05, N_s = 3 on (a) one face each, (b) both (P9)."""
-    _landscapes(out, "fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face)
-                               for face in ("top", "bottom")}, "one face each")
-    r = _landscapes(out, "fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both")},
-                    "both faces")["both"]
+    a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face)
+                              for face in ("top", "bottom")}, "one face each")
+    b = _landscapes("fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both")},
+                    "both faces")
+    r = b.results["both"]
     two = _mode(r, "II")
     ones = [m for m in r.modes if m.kind == "I" and abs(m.delta_T_star) > 0.12]
     ok = bool(two and two.stable and two.stable_from_slope and ones
               and all(m.stable for m in ones))
-    return [Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3", "stable II, both I stable",
-                    _describe(r), ok, "" if ok else "see the landscape: the verdicts come from "
-                    "the free tangent at the probe state nearest each zero of F_T*")]
+    return _figure([Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3",
+                            "stable II, both I stable", _describe(r), ok,
+                            "" if ok else "see the landscape: the verdicts come from the free "
+                            "tangent at the probe state nearest each zero of F_T*")],
+                   panels=(a, b))
 
 
-def fig10(out: Path) -> list[Finding]:
+def fig10() -> Figure:
     """Figure 10: both faces, (a) t varied, (b) d varied, (c) N_s varied (P10, P11)."""
-    a = _landscapes(out, "fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both")
-                                    for t in (0.02, 0.04, 0.06, 0.09)}, "both faces, d*=0.05")
-    b = _landscapes(out, "fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both")
-                                    for d in (0.03, 0.05, 0.08)}, "both faces, t*=0.04")
-    c = _landscapes(out, "fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both")
-                                    for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04")
+    panels = (
+        _landscapes("fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both")
+                               for t in (0.02, 0.04, 0.06, 0.09)}, "both faces, d*=0.05"),
+        _landscapes("fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both")
+                               for d in (0.03, 0.05, 0.08)}, "both faces, t*=0.04"),
+        _landscapes("fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both")
+                               for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04"),
+    )
+    a, b, c = (panel.results for panel in panels)
 
     def show(results):
         return ", ".join(f"{k}: {_ii_verdict(r)}" for k, r in results.items())
@@ -190,15 +261,16 @@ def fig10(out: Path) -> list[Finding]:
     lost = (stab["t*=0.09"] or -1) < 0
     vary_b = len({(s or -1) > 0 for s in map(_ii_stability, b.values())}) > 1
     vary_c = len({(s or -1) > 0 for s in map(_ii_stability, c.values())}) > 1
-    return [
+    return _figure([
         Finding("P10", "both faces, t* rising: II barrier", "rises to t* = 0.06, lost at 0.09",
                 show(a), rising and lost, "" if rising and lost else
                 "thicker two-faced scales lock the probe before it reaches II: with rigid "
                 "bonded segments the closing gaps jam far earlier than in the paper (see P2)"),
         Finding("P11", "both faces, gap and count tune II", "II stability tuned by d and N_s",
                 f"d: {show(b)}; N_s: {show(c)}", vary_b or vary_c),
-    ]
+    ], panels=panels)
 
 
+#: figure name to its computation, ``() -> Figure``
 FIGURES = {"fig2b": fig2b, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7,
            "fig9": fig9, "fig10": fig10}

@@ -1,5 +1,5 @@
-"""Figures of study results (matplotlib, non-interactive backend). Nothing imports this
-module except the CLI and the results' ``save`` methods."""
+"""Figures of study results (matplotlib, non-interactive backend). Part of the face: only
+:mod:`.io`, :mod:`.reproduce` and the CLI import it."""
 
 from __future__ import annotations
 
@@ -13,13 +13,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
-from .model.geometry import rotation  # noqa: E402
+from ..model.geometry import rotation  # noqa: E402
 
 if TYPE_CHECKING:
-    from .model.assembly import Model
-    from .studies.compression import CompressionResult
+    from ..model.assembly import Model
+    from ..studies.compression import CompressionResult
 
-__all__ = ["compression_curve", "draw_state", "shapes"]
+__all__ = ["compression_curve", "curvature", "draw_state", "landscape_curves", "mode_shapes",
+           "shapes"]
 
 
 def _save(fig, path: Path) -> Path:

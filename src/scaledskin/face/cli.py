@@ -1,4 +1,10 @@
-"""The ``scaledskin`` command. Sits on top of everything; nothing imports it."""
+"""The ``scaledskin`` command. Sits on top of everything; nothing imports it.
+
+``compress`` and ``landscape`` write what they have, then exit 1 when the study did not end
+``converged`` (with its status and message on stderr); errors in the input exit 2.
+``reproduce`` exits 0 when its studies ran: a paper design that jams is one of the paper's
+findings, reported in ``report.md``.
+"""
 
 from __future__ import annotations
 
@@ -8,9 +14,10 @@ from pathlib import Path
 import click
 from tqdm import tqdm
 
-from ._version import __version__
-from .design import DesignError, load_design
-from .studies.compression import compress
+from .._version import __version__
+from ..design import DesignError, load_design
+from ..studies.compression import compress
+from .io import save
 
 __all__ = ["main"]
 
@@ -18,6 +25,15 @@ __all__ = ["main"]
 def _fail(message: str, code: int = 2) -> None:
     click.echo(f"scaledskin: {message}", err=True)
     sys.exit(code)
+
+
+def _fail_unless_converged(study: str, result) -> None:
+    """Exit 1 with the status and message of a result that did not end ``converged``
+    (``str()``: the status may be a string or a ``str``-valued enum)."""
+    status = str(result.status)
+    if status != "converged":
+        _fail(f"{study} stopped early ({status}): {result.message or 'no message'} "
+              "(the states reached are saved)", 1)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -51,7 +67,7 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
                               progress=lambda k: bar.update(k - bar.n))
         except ValueError as exc:
             _fail(f"--to/--steps: {exc}")
-    result.save(out, profile_at=profile_at)
+    save(result, out, profile_at=profile_at)
     f_cr, first = result.critical_force, result.first_contact_delta_L
     click.echo(
         f"{result.status}: {len(result.end_shortening)} states to delta_L = "
@@ -61,8 +77,7 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
         + (f"delta_L = {first:.4g}" if first is not None else "none")
         + f"; files in {out}"
     )
-    if result.status != "converged":
-        _fail(f"compression stopped early: {result.message} (the states reached are saved)", 1)
+    _fail_unless_converged("compression", result)
 
 
 @main.command("landscape")
@@ -77,7 +92,7 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
 def landscape_command(design_file: Path, star: float, steps: int, out: Path,
                       quiet: bool) -> None:
     """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes."""
-    from .studies.landscape import landscape
+    from ..studies.landscape import landscape
 
     try:
         design = load_design(design_file)
@@ -89,11 +104,12 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
         _fail(str(exc))
     except ValueError as exc:
         _fail(f"--end-shortening-star: {exc}")
-    result.save(out)
+    save(result, out)
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({'stable' if m.stable else 'unstable'})"
                       for m in result.modes)
     click.echo(f"{result.status}{' (jammed)' if result.jammed else ''}: modes {modes or 'none'}; "
                f"files in {out}")
+    _fail_unless_converged("landscape", result)
 
 
 @main.command("reproduce")
@@ -103,7 +119,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def reproduce_command(out: Path, only: tuple[str, ...], quiet: bool) -> None:
     """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
-    from .paper.reproduce import STUDIES, reproduce
+    from .reproduce import STUDIES, reproduce
 
     unknown = sorted(set(only) - set(STUDIES))
     if unknown:

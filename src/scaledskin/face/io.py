@@ -1,4 +1,8 @@
-"""Writing study results: CSV tables, a JSON summary, figures. Nothing here computes."""
+"""Writing study results: CSV tables, a JSON summary, figures. Nothing here computes.
+
+Statuses are written as plain strings (``str(result.status)``), whether the result holds a
+string or a ``str``-valued enum.
+"""
 
 from __future__ import annotations
 
@@ -6,16 +10,40 @@ import csv
 import json
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from ._version import __version__
+from .._version import __version__
+from ..studies.compression import CompressionResult
+from ..studies.landscape import LandscapeResult
 
-if TYPE_CHECKING:
-    from .studies.compression import CompressionResult
+__all__ = ["save", "save_compression", "save_landscape", "write_csv", "write_json"]
 
-__all__ = ["save_compression", "write_csv", "write_json"]
+
+def save(result: CompressionResult | LandscapeResult, directory: str | Path,
+         **options: Any) -> Path:
+    """Write every file of a study result into ``directory`` (created if needed).
+
+    Parameters
+    ----------
+    result : CompressionResult or LandscapeResult
+    directory : str or Path
+    **options
+        Passed on: ``profile_at`` for a compression (:func:`save_compression`); none for a
+        landscape (:func:`save_landscape`).
+
+    Returns
+    -------
+    Path
+        ``directory``.
+    """
+    if isinstance(result, CompressionResult):
+        return save_compression(result, directory, **options)
+    if isinstance(result, LandscapeResult):
+        return save_landscape(result, directory, **options)
+    raise TypeError(f"scaledskin.save writes the result of compress() or landscape(), not "
+                    f"{type(result).__name__}")
 
 
 def _clean(value: Any) -> Any:
@@ -84,7 +112,7 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
         "design": result.design.to_dict(),
         "study": {"kind": "compression", "to": result.requested_to,
                   "steps": result.requested_steps, "settings": vars(result.settings)},
-        "status": result.status,
+        "status": str(result.status),
         "message": result.message,
         "F_cr": result.critical_force,
         "euler_load": membrane.euler_load,
@@ -105,11 +133,28 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
     }
 
 
-def save_compression(result: CompressionResult, directory: Path,
+def save_compression(result: CompressionResult, directory: str | Path,
                      profile_at: float | None = None) -> Path:
-    """Write every file of a compression study into ``directory`` (created if needed)."""
-    from . import plot
+    """Write every file of a compression study into ``directory`` (created if needed).
 
+    Parameters
+    ----------
+    result : CompressionResult
+    directory : str or Path
+        Folder for ``compression.csv``, ``contacts.csv``, ``summary.json``,
+        ``compression.png`` and ``shapes.png``.
+    profile_at : float, optional
+        End shortening (length units) at which to add ``curvature.csv``,
+        ``hinge_curvature.csv`` and ``curvature.png``.
+
+    Returns
+    -------
+    Path
+        ``directory``.
+    """
+    from . import plot  # matplotlib only when a figure is drawn
+
+    directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     write_csv(directory / "compression.csv", compression_columns(result))
     write_csv(directory / "contacts.csv", contact_columns(result))
@@ -141,7 +186,7 @@ def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
     return {n: np.array(v, dtype=object) for n, v in zip(names, columns, strict=True)}
 
 
-def landscape_columns(result) -> dict[str, np.ndarray]:
+def landscape_columns(result: LandscapeResult) -> dict[str, np.ndarray]:
     """The columns of ``landscape.csv``."""
     return {
         "delta_T_star": result.delta_T_star,
@@ -152,7 +197,7 @@ def landscape_columns(result) -> dict[str, np.ndarray]:
     }
 
 
-def landscape_summary(result) -> dict[str, Any]:
+def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
     """The content of ``modes.json``."""
     return {
         "software": {"name": "scaledskin", "version": __version__},
@@ -160,7 +205,7 @@ def landscape_summary(result) -> dict[str, Any]:
         "study": {"kind": "landscape", "end_shortening_star": result.end_shortening_star,
                   "settings": vars(result.settings)},
         "U0": result.U0,
-        "status": result.status,
+        "status": str(result.status),
         "message": result.message,
         "jammed": result.jammed,
         "bifurcations": [{"delta_T_star": b} for b in result.bifurcations],
@@ -168,10 +213,23 @@ def landscape_summary(result) -> dict[str, Any]:
     }
 
 
-def save_landscape(result, directory: Path) -> Path:
-    """Write every file of a landscape study into ``directory`` (created if needed)."""
-    from . import plot
+def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
+    """Write every file of a landscape study into ``directory`` (created if needed).
 
+    Parameters
+    ----------
+    result : LandscapeResult
+    directory : str or Path
+        Folder for ``landscape.csv``, ``modes.json``, ``landscape.png`` and ``shapes.png``.
+
+    Returns
+    -------
+    Path
+        ``directory``.
+    """
+    from . import plot  # matplotlib only when a figure is drawn
+
+    directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     write_csv(directory / "landscape.csv", landscape_columns(result))
     write_json(directory / "modes.json", landscape_summary(result))

@@ -1,26 +1,32 @@
-"""The ``scaledskin`` command line: ``scaledskin compress DESIGN.toml --to D --steps N --out DIR``.
+"""The ``scaledskin`` command line: ``scaledskin compress DESIGN.toml --to D --steps N --out DIR``
+and ``scaledskin landscape DESIGN.toml --out DIR``.
 
 Most runs go through click's CliRunner (in process, fast); one goes through a subprocess to
-prove ``python -m scaledskin.cli`` works as an entry point. The design is the paper's bare
-strip (examples/paper_strip.toml), compressed to delta_L = 2 mm in 20 steps.
+prove ``python -m scaledskin.face.cli`` works as an entry point. The design is the paper's
+bare strip (examples/paper_strip.toml), compressed to delta_L = 2 mm in 20 steps. A study
+that does not end ``converged`` still writes its files and exits 1.
 """
 
 import csv
+import dataclasses
+import enum
 import json
 import math
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
 import scaledskin
-from scaledskin.cli import main
+import scaledskin.face.cli as cli
+from scaledskin.face.cli import main
 
 pytestmark = pytest.mark.cli
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STRIP = ROOT / "examples" / "paper_strip.toml"
 TO, STEPS = 2.0, 20
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -129,7 +135,7 @@ def test_progress_bar_run_without_quiet(tmp_path):
 def test_module_entry_point_in_a_subprocess(tmp_path):
     out = tmp_path / "sub"
     proc = subprocess.run(
-        [sys.executable, "-m", "scaledskin.cli",
+        [sys.executable, "-m", "scaledskin.face.cli",
          *map(str, compress_args(STRIP, out, 0.5, 5))],
         capture_output=True, text=True, timeout=120, check=False,
     )
@@ -212,3 +218,136 @@ def test_help_lists_compress():
     result = run("--help")
     assert result.exit_code == 0
     assert "compress" in result.stdout
+
+
+# --- a study that stops: files written, status printed, exit 1 ---------------------------------
+
+
+class Status(enum.StrEnum):
+    """Stands in for the coming result status enum: the CLI and the files take either."""
+
+    CONVERGED = "converged"
+    DIVERGED = "diverged"
+    JAMMED = "jammed"
+
+
+@pytest.mark.parametrize("status", ["diverged", Status.DIVERGED])
+def test_compression_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch, status):
+    real = cli.compress
+
+    def stopping(*args, **kwargs):
+        result = real(*args, **kwargs)
+        return dataclasses.replace(result, status=status, message="Newton failed at 0.4")
+
+    monkeypatch.setattr(cli, "compress", stopping)
+    out = tmp_path / "o"
+    result = run(*compress_args(STRIP, out, 0.5, 5))
+    assert result.exit_code == 1
+    assert result.stdout.startswith("diverged: ")
+    assert "compression stopped early (diverged): Newton failed at 0.4" in result.stderr
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["status"] == "diverged"
+    assert (out / "compression.csv").is_file() and (out / "compression.png").is_file()
+
+
+def test_converged_enum_status_exits_0(tmp_path, monkeypatch):
+    real = cli.compress
+    monkeypatch.setattr(cli, "compress", lambda *a, **k: dataclasses.replace(
+        real(*a, **k), status=Status.CONVERGED))
+    result = run(*compress_args(STRIP, tmp_path / "o", 0.5, 5))
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.startswith("converged: ")
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text(encoding="utf-8"))
+    assert summary["status"] == "converged"
+
+
+# --- landscape ---------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("landscape") / "out"
+    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(out),
+                                    "--steps", "60"], catch_exceptions=False)
+    return run, out
+
+
+def test_cli_landscape_writes_its_files(cli_run):
+    run, out = cli_run
+    assert run.exit_code == 0, run.output + run.stderr
+    assert run.stdout.startswith("converged: modes I at")
+    with open(out / "landscape.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    assert rows
+    for column in ("delta_T_star", "F_T_star", "U_star", "n_contacts"):
+        assert column in rows[0]
+    t = np.array([float(r["delta_T_star"]) for r in rows])
+    assert np.all(np.diff(t) > 0)
+    summary = json.loads((out / "modes.json").read_text())
+    assert summary["jammed"] is False
+    assert summary["status"] == "converged"
+    kinds = [m["kind"] for m in summary["modes"]]
+    assert kinds == ["I", "II", "I"]
+    for mode in summary["modes"]:
+        for key in ("kind", "delta_T_star", "U_star", "stable", "barriers"):
+            assert key in mode
+    assert [m["stable"] for m in summary["modes"]] == [True, False, True]
+    assert isinstance(summary["bifurcations"], list) and summary["bifurcations"]
+    for bifurcation in summary["bifurcations"]:
+        assert isinstance(bifurcation["delta_T_star"], float)
+    for figure in ("landscape.png", "shapes.png"):
+        assert (out / figure).read_bytes()[:8] == PNG_MAGIC
+
+
+def test_cli_rejects_a_bad_end_shortening(tmp_path):
+    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(tmp_path / "o"),
+                                    "--end-shortening-star", "0.9"], catch_exceptions=False)
+    assert run.exit_code != 0
+    assert "--end-shortening-star" in run.stderr
+    assert "0.9" in run.stderr and "(0, 0.5)" in run.stderr
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("status", ["stopped", Status.JAMMED])
+def test_landscape_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch, status):
+    """Whatever the landscape's status is called, anything but ``converged`` exits 1."""
+    import scaledskin.studies.landscape as study
+
+    real = study.landscape
+
+    def stopping(*args, **kwargs):
+        result = real(*args, **kwargs)
+        return dataclasses.replace(result, status=status, jammed=True,
+                                   message="probe force beyond the jam limit")
+
+    monkeypatch.setattr(study, "landscape", stopping)
+    out = tmp_path / "o"
+    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(out), "--steps", "16",
+                                    "--quiet"], catch_exceptions=False)
+    assert run.exit_code == 1
+    assert run.stdout.startswith(f"{status} (jammed): modes ")
+    assert (f"landscape stopped early ({status}): probe force beyond the jam limit"
+            in run.stderr)
+    summary = json.loads((out / "modes.json").read_text(encoding="utf-8"))
+    assert summary["status"] == str(status) and summary["jammed"] is True
+    assert (out / "landscape.csv").is_file() and (out / "landscape.png").is_file()
+
+
+def test_landscape_whose_probe_jams_writes_its_files_and_exits_1(tmp_path, monkeypatch):
+    """A real jam: with the jam limit lowered to |F_T*| = 5 the bare strip's probe stops a
+    step or two either side of mode I."""
+    import scaledskin.studies.landscape as study
+
+    monkeypatch.setattr(study, "JAM_FORCE_STAR", 5.0)
+    out = tmp_path / "o"
+    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(out), "--steps", "16",
+                                    "--quiet"], catch_exceptions=False)
+    assert run.exit_code == 1, run.output
+    status = run.stdout.split(" ", 1)[0]
+    assert status != "converged" and "(jammed)" in run.stdout
+    assert run.stderr.startswith(f"scaledskin: landscape stopped early ({status}): ")
+    summary = json.loads((out / "modes.json").read_text(encoding="utf-8"))
+    assert summary["jammed"] is True and summary["status"] == status
+    _, rows = read_csv(out / "landscape.csv")
+    assert rows and all(len(row) == 5 for row in rows)
+    assert (out / "landscape.png").read_bytes()[:8] == PNG_MAGIC

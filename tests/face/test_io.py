@@ -1,0 +1,63 @@
+"""``scaledskin.save``: the public way to write a result, dispatched on its type to
+:mod:`scaledskin.face.io`; and the CSV and JSON writers' text."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import scaledskin
+from scaledskin.face.io import write_csv, write_json
+
+pytestmark = pytest.mark.unit
+
+ROOT = Path(__file__).resolve().parents[2]
+STRIP = ROOT / "examples" / "paper_strip.toml"
+
+
+@pytest.fixture(scope="module")
+def compression():
+    return scaledskin.compress(scaledskin.load_design(STRIP), to=0.5, steps=5)
+
+
+def test_save_a_compression(tmp_path, compression):
+    out = scaledskin.save(compression, str(tmp_path / "c"))
+    assert out == tmp_path / "c"
+    assert sorted(p.name for p in out.iterdir()) == [
+        "compression.csv", "compression.png", "contacts.csv", "shapes.png", "summary.json"]
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["status"] == "converged" and "profile_delta_L" not in summary
+
+
+def test_save_a_compression_with_its_curvature_profile(tmp_path, compression):
+    out = scaledskin.save(compression, tmp_path / "c", profile_at=0.5)
+    for name in ("curvature.csv", "hinge_curvature.csv", "curvature.png"):
+        assert (out / name).stat().st_size > 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["profile_delta_L"] == pytest.approx(0.5)
+
+
+def test_save_refuses_what_is_not_a_result(tmp_path):
+    with pytest.raises(TypeError, match="result of compress\\(\\) or landscape\\(\\), not dict"):
+        scaledskin.save({"status": "converged"}, tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_save_refuses_an_option_of_the_other_study(tmp_path, compression):
+    with pytest.raises(TypeError, match="bins"):
+        scaledskin.save(compression, tmp_path / "c", bins=3)
+
+
+def test_csv_text_is_reproducible(tmp_path):
+    path = write_csv(tmp_path / "t.csv", {"a": np.array([0.1, -0.0, 1 / 3]),
+                                          "n": np.array([1, 2, 3]),
+                                          "ok": np.array([True, False, True])})
+    assert path.read_text(encoding="utf-8").splitlines() == [
+        "a,n,ok", "0.1,1,1", "0,2,0", "0.333333333333,3,1"]
+
+
+def test_json_is_sorted_and_safe(tmp_path):
+    path = write_json(tmp_path / "s.json", {"b": np.float64("nan"), "a": (np.int64(2), 1.5)})
+    assert json.loads(path.read_text(encoding="utf-8")) == {"a": [2, 1.5], "b": None}
+    assert path.read_text(encoding="utf-8").index('"a"') < path.read_text().index('"b"')

@@ -1,0 +1,67 @@
+"""The paper's reproduction: one figure end to end, the figures as data, the report's shape."""
+
+import pytest
+from click.testing import CliRunner
+
+from scaledskin.face.cli import main
+from scaledskin.face.report import write_report
+from scaledskin.face.reproduce import STUDIES, write_figure
+from scaledskin.paper.figures import FIGURES, Figure, LandscapePanel
+from scaledskin.paper.findings import Finding
+
+pytestmark = pytest.mark.cli
+
+
+def test_reproduce_one_figure_writes_its_data_and_the_report(tmp_path):
+    result = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path), "--only", "fig5",
+                                       "--quiet"])
+    assert result.exit_code == 0, result.output
+    assert "findings agree" in result.output
+    report = (tmp_path / "report.md").read_text()
+    assert "| P5 |" in report and "| P6 |" in report
+    assert "agreed" in report
+    assert (tmp_path / "fig5.png").stat().st_size > 1000
+    assert (tmp_path / "fig5" / "bare" / "modes.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig5", "fig5.png", "report.md"]
+    assert sorted(p.name for p in (tmp_path / "fig5" / "bare").iterdir()) == [
+        "landscape.csv", "landscape.png", "modes.json", "shapes.png"]
+
+
+def test_unknown_study_is_refused(tmp_path):
+    result = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path), "--only", "fig99"])
+    assert result.exit_code != 0
+    assert "fig99" in result.output and "fig5" in result.output
+
+
+def test_every_paper_figure_has_a_study():
+    assert set(STUDIES) == {"fig2b", "fig4", "fig5", "fig6", "fig7", "fig9", "fig10"}
+    assert STUDIES is FIGURES
+
+
+def test_a_figure_is_data_the_face_writes_it(tmp_path, monkeypatch):
+    """fig2b computes without writing a file; write_figure writes its folder."""
+    monkeypatch.chdir(tmp_path)
+    figure = FIGURES["fig2b"]()
+    assert list(tmp_path.iterdir()) == []
+    assert isinstance(figure, Figure) and figure.panels == ()
+    assert [f.key for f in figure.findings] == ["P1"]
+    (saved,) = figure.saved
+    assert saved.folder == "fig2b_bare_compression" and saved.profile_at is None
+    out = tmp_path / "out"
+    out.mkdir()
+    assert write_figure(figure, out) == list(figure.findings)
+    assert sorted(p.name for p in (out / "fig2b_bare_compression").iterdir()) == [
+        "compression.csv", "compression.png", "contacts.csv", "shapes.png", "summary.json"]
+
+
+def test_a_panels_landscapes_are_saved_in_its_folder():
+    panel = LandscapePanel("fig6", "title", {"N_s=3": None, "t*=0.02 / x": None})
+    assert panel.folder("N_s=3") == "fig6/N_s3"
+    assert panel.folder("t*=0.02 / x") == "fig6/t*0.02___x"
+
+
+def test_report_lists_each_finding_with_its_verdict(tmp_path):
+    findings = [Finding("P1", "a", "1", "1.0", True), Finding("P2", "b", "3", "11", False, "why")]
+    text = write_report(tmp_path, findings).read_text()
+    assert "| P1 | a | 1 | 1.0 | agreed |  |" in text
+    assert "| P2 | b | 3 | 11 | differs | why |" in text
