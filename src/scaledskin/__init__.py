@@ -7,6 +7,7 @@ The public API::
     scaledskin.save(result, "out/")                     # CSV, JSON and figures
 """
 
+from ._threads import set_blas_threads as set_blas_threads
 from ._version import __version__ as __version__
 from .design import Bond as Bond
 from .design import Contact as Contact
@@ -18,7 +19,6 @@ from .design import Mesh as Mesh
 from .design import ScaleGroup as ScaleGroup
 from .design import design_from_dict as design_from_dict
 from .design import load_design as load_design
-from ._threads import set_blas_threads as set_blas_threads
 from .solve.newton import SolverSettings as SolverSettings
 from .solve.status import Status as Status
 from .solve.status import StudyFailed as StudyFailed
