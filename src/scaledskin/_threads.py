@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import os
 
+# threadpoolctl limits the libraries already loaded: load numpy's and scipy's BLAS first
+import numpy  # noqa: F401
+import scipy.linalg  # noqa: F401
 from threadpoolctl import threadpool_limits
 
 __all__ = ["DEFAULT_BLAS_THREADS", "blas_threads_from_environment", "set_blas_threads"]
