@@ -142,11 +142,14 @@ def _isolated_lowest(seed, m, kd, lowest, permute):
     return _dense_of(out), out
 
 
+@pytest.mark.parametrize("path", ["inverse iteration", "library"])
 @pytest.mark.parametrize("permute", [False, True])
 @pytest.mark.parametrize("lowest", [-3.0, 0.5])  # indefinite and definite
 @pytest.mark.parametrize("m", [40, linalg.DIRECT_EIGEN_LIMIT, linalg.DIRECT_EIGEN_LIMIT + 1,
-                               300])  # LAPACK banded path, then shift-invert Lanczos
-def test_lowest_mode_matches_dense_eigh(m, lowest, permute):
+                               300])  # library: LAPACK banded path, then shift-invert Lanczos
+def test_lowest_mode_matches_dense_eigh(m, lowest, permute, path, monkeypatch):
+    if path == "library":  # no band is narrow enough for the inverse iteration
+        monkeypatch.setattr(linalg, "INVERSE_ITERATION_MAX_KD", -1)
     h, tangent = _isolated_lowest(20 + m, m, 4, lowest, permute)
     values, vectors = np.linalg.eigh(h)
     assert values[1] - values[0] > 0.1 * abs(values[0])  # an isolated lowest mode
@@ -158,6 +161,25 @@ def test_lowest_mode_matches_dense_eigh(m, lowest, permute):
     np.testing.assert_allclose(vector, reference, rtol=0, atol=1e-9)
     # the residual of the eigenpair, in the caller's order
     assert np.linalg.norm(h @ vector - value * vector) <= 1e-10 * np.abs(values).max()
+
+
+@pytest.mark.parametrize("m", [60, 300])
+def test_nearly_equal_lowest_eigenvalues_fall_back_to_the_library(m):
+    """Two lowest eigenvalues 1e-9 apart: inverse iteration cannot separate them within its
+    iterations and says so; lowest_mode still returns the lowest (numpy's eigvalsh)."""
+    rng = np.random.default_rng(m)
+    diagonal = rng.uniform(2.0, 3.0, m)
+    diagonal[[3, m // 2]] = [-1.0, -1.0 + 1e-9]
+    band = np.zeros((3, m), order="F")
+    band[0] = diagonal
+    band[2, :m - 2] = 1e-6 * rng.normal(size=m - 2)  # a weak coupling, kd = 2
+    tangent = BandedTangent(band)
+    *_, ok = fast.lowest_eigenpair(band, linalg.INVERSE_ITERATIONS)
+    assert not ok
+    value, vector = linalg.lowest_mode(tangent)
+    dense = _dense_of(tangent)
+    assert value == pytest.approx(np.linalg.eigvalsh(dense)[0], rel=1e-12)
+    assert np.linalg.norm(dense @ vector - value * vector) <= 1e-9
 
 
 @pytest.mark.parametrize("m", [50, 400])

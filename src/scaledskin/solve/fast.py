@@ -62,3 +62,115 @@ def band_solve(factor, rhs):
     return x
 
 
+
+
+@njit(cache=True)
+def _band_matvec(band, x):
+    kd1, n = band.shape
+    y = band[0] * x
+    for d in range(1, kd1):
+        for j in range(n - d):
+            y[j + d] += band[d, j] * x[j]
+            y[j] += band[d, j] * x[j + d]
+    return y
+
+
+@njit(cache=True)
+def _factor_shifted(band, shift):
+    """The Cholesky factor of ``A - shift I`` and its info (0: positive definite)."""
+    kd1, n = band.shape
+    factor = np.empty((n, kd1)).T
+    factor[:, :] = band
+    for j in range(n):
+        factor[0, j] -= shift
+    return factor, band_cholesky(factor)
+
+
+@njit(cache=True)
+def _bracket(band):
+    """``(low, high, factor)``: ``A - low I`` positive definite (``factor`` its Cholesky),
+    ``A - high I`` not, and ``high - low <= 1e-3 |low|`` or so: the lowest eigenvalue lies
+    in between. Bisection by powers of two, then halving: each test is one band Cholesky."""
+    kd1, n = band.shape
+    factor, info = _factor_shifted(band, 0.0)
+    if info == 0:  # 0 < lambda_1 <= min diagonal
+        high = band[0, 0]
+        for i in range(n):
+            high = min(high, band[0, i])
+        low = 0.0
+        probe = high * 2.0 ** -60
+        while high > 2.0 * probe:  # geometric, between probe and high
+            mid = np.sqrt(probe * high)
+            trial, trial_info = _factor_shifted(band, mid)
+            if trial_info == 0:
+                probe, low, factor = mid, mid, trial
+            else:
+                high = mid
+    else:  # lambda_1 <= 0: Gershgorin bounds it below
+        bound = 0.0
+        for i in range(n):
+            radius = 0.0
+            for d in range(1, kd1):
+                if i + d < n:
+                    radius += abs(band[d, i])
+                if i - d >= 0:
+                    radius += abs(band[d, i - d])
+            bound = max(bound, radius - band[0, i])
+        bound = bound * (1.0 + 1e-8) + 1e-300
+        low, high = -bound, 0.0
+        factor, info = _factor_shifted(band, low)
+        if info != 0:
+            return low, high, factor, False
+        near = bound * 2.0 ** -60
+        while -low > 2.0 * near:  # geometric, on the distance below 0
+            mid = -np.sqrt(-low * near)
+            trial, trial_info = _factor_shifted(band, mid)
+            if trial_info == 0:
+                low, factor = mid, trial
+            else:
+                high, near = mid, -mid
+    for _ in range(12):  # halving, to about 1e-3 of the bracket
+        if high - low <= 1e-3 * max(abs(low), abs(high)):
+            break
+        mid = 0.5 * (low + high)
+        trial, trial_info = _factor_shifted(band, mid)
+        if trial_info == 0:
+            low, factor = mid, trial
+        else:
+            high = mid
+    return low, high, factor, True
+
+
+@njit(cache=True)
+def lowest_eigenpair(band, max_iterations):
+    """Lowest eigenvalue and unit eigenvector of the symmetric lower ``band`` by inverse
+    iteration about a shift just below it (:func:`_bracket`), then *verified*:
+    ``A - (lambda - tol) I`` must factorise, so no eigenvalue lies below the one found.
+    Returns ``(value, vector, ok)``; ``ok`` is False when it did not converge or failed the
+    check (two nearly equal lowest eigenvalues), and the caller falls back to a library
+    eigensolver."""
+    kd1, n = band.shape
+    sigma, _, factor, ok = _bracket(band)
+    if not ok:
+        return 0.0, np.zeros(n), False
+    x = np.ones(n) / np.sqrt(n)
+    value, previous = 0.0, np.inf
+    converged = False
+    for _ in range(max_iterations):
+        x = band_solve(factor, x)
+        x /= np.sqrt((x * x).sum())
+        value = (x * _band_matvec(band, x)).sum()
+        if abs(value - previous) <= 1e-15 * max(abs(value), abs(value - sigma)):
+            converged = True
+            break
+        previous = value
+    if not converged:
+        return value, x, False
+    # verified: nothing below value (the tolerance covers round-off of the Rayleigh quotient)
+    scale = 0.0
+    for d in range(kd1):
+        for j in range(n - d):
+            scale = max(scale, abs(band[d, j]))
+    tolerance = 1e-9 * max(abs(value), abs(value - sigma)) + 1e-13 * scale
+    _, check = _factor_shifted(band, value - tolerance)
+    return value, x, check == 0

@@ -19,6 +19,7 @@ import scipy.sparse.linalg
 from scipy.linalg import lapack
 
 from .. import _threads  # noqa: F401  (single-threaded BLAS for the core, see _threads)
+from . import fast
 
 __all__ = ["Band", "Cholesky", "cholesky", "lowest_mode", "scaled", "shifted",
            "solve_indefinite"]
@@ -86,6 +87,11 @@ def scaled(matrix, scale: np.ndarray) -> Band:
     return Band(band, matrix.order)
 
 
+#: inverse iterations before :func:`lowest_mode` falls back to a library eigensolver, and
+#: the widest band it tries them on
+INVERSE_ITERATIONS = 60
+INVERSE_ITERATION_MAX_KD = 12
+
 #: up to this many unknowns the lowest eigenpair comes from LAPACK's banded eigensolver
 #: (``dsbevx``, cost ~ m^2 kd: 0.5 ms at 117 unknowns, 250 ms at 1,400 with kd = 30);
 #: above, from shift-invert Lanczos on the band Cholesky (cost ~ m kd^2)
@@ -93,8 +99,19 @@ DIRECT_EIGEN_LIMIT = 160
 
 
 def lowest_mode(matrix) -> tuple[float, np.ndarray]:
-    """Lowest eigenvalue and its unit eigenvector (caller's order)."""
+    """Lowest eigenvalue and its unit eigenvector (caller's order).
+
+    For narrow bands, first by compiled inverse iteration about a shift just below it,
+    checked by a Cholesky that nothing lies lower (:func:`.fast.lowest_eigenpair`: 60 us at
+    117 unknowns, kd = 5, against 350 us for LAPACK's banded eigensolver, measured); where
+    that does not converge or fails the check (nearly equal lowest eigenvalues), and for
+    wide bands (where the written-out Cholesky is slower than LAPACK's), by LAPACK's banded
+    eigensolver or shift-invert Lanczos."""
     band = matrix.band
+    if band.shape[0] - 1 <= INVERSE_ITERATION_MAX_KD:
+        value, vector, ok = fast.lowest_eigenpair(np.asfortranarray(band), INVERSE_ITERATIONS)
+        if ok:
+            return float(value), _from_band(vector, matrix.order)
     if band.shape[1] <= DIRECT_EIGEN_LIMIT:
         values, vectors = scipy.linalg.eig_banded(band, lower=True, select="i",
                                                   select_range=(0, 0), check_finite=False)

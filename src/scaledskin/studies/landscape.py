@@ -244,6 +244,17 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     return result
 
 
+def _status(across, outward) -> Status:
+    """The study's status: the sweep across decides (``jammed`` when its probe force passed
+    the jam threshold); the outward sweep, beyond the start mode, only adds context, so its
+    jam is no failure (it is in the message), while any other way of stopping is."""
+    if across.status is not Status.CONVERGED:
+        return across.status
+    if outward.status not in (Status.CONVERGED, Status.JAMMED):
+        return outward.status
+    return Status.CONVERGED
+
+
 def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     membrane = design.membrane
     n = model.n_dof
@@ -265,10 +276,9 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     modes = _find_modes(model, t_star, f_star, u_star, states, settings)
     bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
-    failed = [p.status for p in (across, outward) if p.status is not Status.CONVERGED]
-    status = (Status.JAMMED if Status.JAMMED in failed
-              else failed[0] if failed else Status.CONVERGED)
-    message = "; ".join(m for m in (across.message, outward.message) if m)
+    status = _status(across, outward)
+    message = "; ".join(f"{name} sweep: {p.message}" for name, p in
+                        (("across", across), ("outward", outward)) if p.message)
     return LandscapeResult(
         design=design, model=model, end_shortening_star=star, delta_T_star=t_star,
         F_T_star=f_star, U_star=u_star,
