@@ -89,7 +89,7 @@ def _factor_shifted(band, shift):
 @njit(cache=True)
 def _bracket(band):
     """``(low, high, factor)``: ``A - low I`` positive definite (``factor`` its Cholesky),
-    ``A - high I`` not, and ``high - low <= 1e-3 |low|`` or so: the lowest eigenvalue lies
+    ``A - high I`` not, and ``high - low <= 1e-2 |low|`` or so: the lowest eigenvalue lies
     in between. Bisection by powers of two, then halving: each test is one band Cholesky."""
     kd1, n = band.shape
     factor, info = _factor_shifted(band, 0.0)
@@ -129,8 +129,8 @@ def _bracket(band):
                 low, factor = mid, trial
             else:
                 high, near = mid, -mid
-    for _ in range(12):  # halving, to about 1e-3 of the bracket
-        if high - low <= 1e-3 * max(abs(low), abs(high)):
+    for _ in range(12):  # halving, to about 1 % of the bracket
+        if high - low <= 1e-2 * max(abs(low), abs(high)):
             break
         mid = 0.5 * (low + high)
         trial, trial_info = _factor_shifted(band, mid)
@@ -153,6 +153,12 @@ def lowest_eigenpair(band, max_iterations):
     sigma, _, factor, ok = _bracket(band)
     if not ok:
         return 0.0, np.zeros(n), False
+    scale = 0.0
+    for d in range(kd1):
+        for j in range(n - d):
+            scale = max(scale, abs(band[d, j]))
+    # the Rayleigh quotient x.Ax carries round-off of order eps times the largest entries
+    noise = 1e-15 * max(abs(sigma), 1e-300) + 8.0 * np.finfo(np.float64).eps * scale
     x = np.ones(n) / np.sqrt(n)
     value, previous = 0.0, np.inf
     converged = False
@@ -160,17 +166,13 @@ def lowest_eigenpair(band, max_iterations):
         x = band_solve(factor, x)
         x /= np.sqrt((x * x).sum())
         value = (x * _band_matvec(band, x)).sum()
-        if abs(value - previous) <= 1e-15 * max(abs(value), abs(value - sigma)):
+        if abs(value - previous) <= noise:
             converged = True
             break
         previous = value
     if not converged:
         return value, x, False
     # verified: nothing below value (the tolerance covers round-off of the Rayleigh quotient)
-    scale = 0.0
-    for d in range(kd1):
-        for j in range(n - d):
-            scale = max(scale, abs(band[d, j]))
     tolerance = 1e-9 * max(abs(value), abs(value - sigma)) + 1e-13 * scale
     _, check = _factor_shifted(band, value - tolerance)
     return value, x, check == 0
