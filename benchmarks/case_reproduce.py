@@ -50,20 +50,21 @@ def b4(quick: bool = False, timeout: float = 1800.0) -> tuple[list[Row], list[st
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    report = out_dir / "report.md"
-    ok = rc == 0  # report.md is reported in the check column
+    has_report = (out_dir / "report.md").exists()
+    ok = rc == 0 and has_report
     figures = len(list(out_dir.rglob("*.png")))
     shutil.rmtree(out_dir, ignore_errors=True)
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     row = Row("B4", shown + (" (quick: one figure)" if quick else ""),
               scaledskin=f"wall {ms(wall)}, CPU {ms(cpu)}", peer="-", ratio="-",
-              check=f"exit {rc}, report.md {'written' if report.exists() else 'missing'}, "
+              check=f"exit {rc}, report.md {'written' if has_report else 'missing'}, "
                     f"{figures} PNG",
               target=f"wall < {WALL_TARGET:g} s on 2 cores",
               verdict=("BROKEN" if not ok else "n/a" if quick
                        else verdict(wall < WALL_TARGET)),
               note=f"{cores} usable cores; one run" + ("" if cores == 2 else
                                                        " (the target is for 2 cores)"))
-    broken = [] if ok else [f"B4 reproduce failed (exit {rc}): {tail}"]
+    broken = [] if ok else [f"B4 reproduce failed (exit {rc}, report.md "
+                            f"{'written' if has_report else 'missing'}): {tail}"]
     return [row], broken, {"case": "B4", "wall_s": wall, "cpu_s": cpu, "rc": rc,
                            "command": shown}
