@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 import scaledskin
 from contact_reference import _candidates, contact_energy, contact_terms
+from scaledskin.model import contact_broad
 from scaledskin.model import contact_kernel as ck
 from scaledskin.model.assembly import build_model
 from scaledskin.model.contact import bounding_boxes_overlap, polygons_at
@@ -339,7 +340,7 @@ def test_broad_phase_of_a_200_body_strip_is_linear():
     pairs = cs.pairs(q)
     assert pairs.tolist() == brute_force_pairs(boxes)
     assert pairs.tolist() == [[k, k + 1] for k in range(n - 1)]  # geometry: neighbours only
-    count, tests = ck._sweep(boxes, np.empty((0, 2), dtype=np.int64))
+    count, tests = contact_broad._sweep(boxes, np.empty((0, 2), dtype=np.int64))
     assert count == n - 1 and tests <= 2 * n
     shuffled = np.random.default_rng(0).permutation(n)  # the sweep sorts: order is irrelevant
     assert ck.candidate_pairs(np.ascontiguousarray(boxes[shuffled])).tolist() == (

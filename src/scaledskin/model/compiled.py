@@ -20,7 +20,8 @@ import numpy as np
 from numba import njit
 
 from .beam import _set_add, _set_energy
-from .contact_kernel import body_boxes, candidate_pairs, contact_energy_only
+from .contact_broad import body_boxes, candidate_pairs
+from .contact_kernel import contact_energy_only
 from .probe import _terms as _probe_terms
 
 __all__ = ["CompiledPotential", "compiled_potential", "potential_energy", "potential_terms"]
