@@ -8,16 +8,19 @@ DOFs, in scaled variables ``z = q / s``, each iteration takes
 
 with ``mu`` lifting the lowest eigenvalue above zero and ``phi`` the lowest eigenvector
 (oriented downhill, or by the caller's ``bias`` where the gradient gives no side), capped
-to a trust radius and backtracked until the energy decreases. Where the tangent is
+to a trust radius and backtracked by Newton's own energy line search
+(:func:`.newton._line_search`, 30 halvings) until the energy decreases. Where the tangent is
 positive definite the iteration is plain Newton, so the end is quadratic.
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from . import linalg
-from .newton import NewtonResult, SolverSettings, load_level, shifted_step
+from .newton import NewtonResult, SolverSettings, _line_search, load_level, shifted_step
 
 __all__ = ["descend"]
 
@@ -51,6 +54,7 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
     bias = problem.bias(q_start)[free] / s if problem.bias is not None else None
     q = q_start.copy()
     ev = problem.evaluate(q, True)
+    descent_settings = dataclasses.replace(settings, line_search_steps=30)
     for iteration in range(max_iterations):
         if not np.isfinite(ev.tangent.band).all():
             break
@@ -65,30 +69,11 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
                 and np.max(np.abs(d)) <= settings.increment_tolerance):
             return NewtonResult(q, ev, True, iteration, float(np.max(np.abs(g_s)) / level),
                                 definite=True)
-        q, ev, moved = _backtrack(problem, q, ev, d * s, definite)
-        if not moved:
+        residual = float(np.max(np.abs(ev.gradient[free] * s)) / (level * scale_e))
+        q, ev, step = _line_search(problem, q, ev, d * s, s, residual, level * scale_e, True,
+                                   descent_settings)
+        if step == 0.0:
             break
     level = load_level(ev.gradient, free, problem.scale, scale_e)
     residual = float(np.max(np.abs(ev.gradient[free] * s)) / level)
     return NewtonResult(q, ev, False, max_iterations, residual)
-
-
-def _backtrack(problem, q, ev, dq, definite):
-    """Halve the step until the energy decreases (or, near a minimum, the residual does);
-    trials evaluate the energy only."""
-    free = problem.free
-    step = 1.0
-    for _ in range(30):
-        trial = q.copy()
-        trial[free] += step * dq
-        energy = problem.energy(trial)
-        if np.isfinite(energy) and energy < ev.energy:
-            return trial, problem.evaluate(trial, True), True
-        if definite and step == 1.0:
-            # at round-off level the energy cannot decrease any more: accept a full
-            # Newton step that reduces the residual
-            trial_ev = problem.evaluate(trial, True)
-            if np.max(np.abs(trial_ev.gradient[free])) < np.max(np.abs(ev.gradient[free])):
-                return trial, trial_ev, True
-        step *= 0.5
-    return q, ev, False
