@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .geometry import rotation
+
 __all__ = ["BondSet", "bond_energy", "bond_energy_gradient_hessian", "layer_stiffness"]
 
 _TH_N, _TH = 2, 5  # columns of the node and body rotations in q
@@ -38,9 +40,9 @@ def _perp(v: np.ndarray) -> np.ndarray:
 
 
 def _rotate(phi: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotate (n, 2) vectors ``v`` by the angles ``phi`` (n,)."""
-    c, s = np.cos(phi), np.sin(phi)
-    return np.stack([c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1]], axis=1)
+    """Rotate (n, 2) vectors ``v`` by the angles ``phi`` (n,) (the one rotation,
+    :func:`.geometry.rotation`)."""
+    return np.einsum("nij,nj->ni", rotation(phi), v)
 
 
 def _kinematics(q, a0, b0, t0):
