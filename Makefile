@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench clean clean-kernels
 
 $(STAMP): pyproject.toml
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "need $(PYTHON) on PATH (or: make PYTHON=python3 ...)"; exit 1; }
@@ -47,3 +47,10 @@ bench: $(BENCH_STAMP)
 
 clean:
 	rm -rf $(VENV) results
+	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
+
+# numba caches compiled kernels beside their sources and re-checks only each function's own
+# file: after editing a compiled function that others in another module call (rigid.py's
+# place, say), drop the caches
+clean-kernels:
+	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
