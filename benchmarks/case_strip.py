@@ -188,7 +188,7 @@ def _ss_settings():
 
     from scaledskin.studies.landscape import PROBE_SETTINGS
 
-    # the landscape's own PROBE_SETTINGS (max_cuts 5, max_iterations 20, secant), at TOLERANCE
+    # the landscape's own PROBE_SETTINGS (max_cuts 5, max_iterations 20), at TOLERANCE
     return dataclasses.replace(PROBE_SETTINGS, residual_tolerance=TOLERANCE)
 
 

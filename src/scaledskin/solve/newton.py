@@ -52,8 +52,11 @@ class SolverSettings:
         How a path step starts: extrapolated through the last three states (third order in
         the step, about two Newton iterations a step instead of three on smooth paths; the
         secant near contacts) or the last two. Where a step crosses a bifurcation, the
-        predictor's side of the lost branch picks the side Newton's descent slides to, so
-        paths through bifurcations (the landscape's probe) differ with it.
+        predictor's side of the lost branch picks where Newton's descent slides to, so a
+        coarse path through bifurcations (the landscape's probe) can differ with it: the
+        fig. 9b mode II barrier is 1.39 or 1.71 at 120 probe steps depending on the
+        design's contact modulus and the predictor, 1.71 with both at 480
+        (docs/validation.md).
     raise_on_failure : bool
         Raise :class:`~.status.StudyFailed` (carrying the result) instead of returning a
         result whose status is not ``converged``.

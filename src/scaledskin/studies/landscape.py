@@ -42,11 +42,8 @@ __all__ = ["LandscapeResult", "Mode", "landscape"]
 PROBE_STIFFNESS = 1e5
 #: |F_T*| beyond which the probe is judged jammed (contact forces growing without bound)
 JAM_FORCE_STAR = 2e3
-#: default settings of the probe: a probe that keeps failing is jammed, so give up sooner;
-#: the secant predictor, because the probe path crosses bifurcations of the constrained
-#: strip, where the predictor picks the side of the switch (the landscapes validated against
-#: the elastica and the paper were made with it)
-PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20, predictor="secant")
+#: default settings of the probe: a probe that keeps failing is jammed, so give up sooner
+PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
 def probe_problem(model: Model, end_shortening: float) -> tuple[Model, Problem]:
