@@ -197,3 +197,19 @@ def test_contacts_between_non_neighbouring_scales_are_found(paper_experiment):
     assert ev.contact_energy > 0
     assert {c.bodies for c in ev.contacts} >= {(0, 2)}
     assert np.any(ev.gradient[third.dofs] != 0) and np.any(ev.gradient[first.dofs] != 0)
+
+
+def test_only_touching_pairs_are_contact_elements(paper_experiment):
+    """A state with as many penetrating vertices as candidate pairs, one pair of them only
+    boxes that overlap (the review's case: mode Ii at 6 mm, the last body pulled 0.3 mm
+    right): the elements are the touching pairs, each with a non-zero gradient."""
+    design = paper_experiment.model_copy(update={"imperfection": scaledskin.Imperfection(
+        curvature_star=-1e-4)})
+    state = scaledskin.compress(design, to=6.0, steps=60)
+    model, q = state.model, state.states[-1].copy()
+    q[model.rigid_bodies[-1].dofs[0]] += 0.3
+    terms = model.contact.terms(q)
+    candidates = model.contact.packed.pairs(q)
+    touching = np.unique(terms.table.ints[:, 0])
+    assert len(terms.dofs) == len(touching) < len(candidates)
+    assert np.all(np.abs(terms.gradient).max(axis=1) > 0)

@@ -40,3 +40,16 @@ def test_a_bad_setting_is_a_clear_error():
     out = _blas_threads("many")
     assert out.returncode != 0
     assert "SCALEDSKIN_BLAS_THREADS" in out.stderr and "whole number" in out.stderr
+
+
+def test_set_blas_threads_zero_gives_the_libraries_their_own_setting_back():
+    code = ("import json, threadpoolctl, scaledskin; "
+            "n = lambda: sorted({i['num_threads'] for i in threadpoolctl.threadpool_info() "
+            "if i['user_api'] == 'blas'}); a = n(); scaledskin.set_blas_threads(0); b = n(); "
+            "scaledskin.set_blas_threads(1); print(json.dumps([a, b, n()]))")
+    env = {k: v for k, v in os.environ.items() if k != "SCALEDSKIN_BLAS_THREADS"}
+    env["OPENBLAS_NUM_THREADS"] = "2"  # the libraries' own setting, whatever the machine
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout) == [[1], [2], [1]]

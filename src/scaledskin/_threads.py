@@ -36,11 +36,17 @@ def blas_threads_from_environment() -> int:
     return value
 
 
+_LIMITS: list = []  # the limiters applied, the first remembers the libraries' own setting
+
+
 def set_blas_threads(threads: int | None) -> None:
-    """Limit the BLAS libraries loaded in this process to ``threads`` threads (None or 0:
-    no limit set by scaledskin)."""
+    """Limit the BLAS libraries loaded in this process to ``threads`` threads; None or 0
+    gives them back their own setting."""
     if threads:
-        threadpool_limits(limits=int(threads), user_api="blas")
+        _LIMITS.append(threadpool_limits(limits=int(threads), user_api="blas"))
+    else:
+        while _LIMITS:
+            _LIMITS.pop().restore_original_limits()
 
 
 set_blas_threads(blas_threads_from_environment())

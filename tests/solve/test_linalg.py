@@ -223,3 +223,38 @@ def test_fast_band_cholesky_reports_nan():
     factor = np.array(tangent.band, order="F")
     factor[0, 3] = np.nan
     assert fast.band_cholesky(factor) == 4
+
+
+@pytest.mark.parametrize("diagonal", [[1.0, 0.0], [0.0], [-1e-160], [1e-160], [2.0, 1e-300],
+                                      [0.0, 0.0, 0.0]])
+@pytest.mark.parametrize("kd", [0, 1, 13])  # 13: wider than the inverse iteration's limit
+def test_lowest_mode_of_singular_and_tiny_matrices_terminates(diagonal, kd):
+    """The brackets bisect in powers of two: near zero they must stop at the smallest
+    normal number, not underflow to a shift of 0 for ever (a review found that loop). The
+    eigenvalues of a diagonal matrix are its entries."""
+    m = len(diagonal)
+    band = np.zeros((kd + 1, m), order="F")
+    band[0] = diagonal
+    value, vector = linalg.lowest_mode(BandedTangent(band))
+    assert value == pytest.approx(min(diagonal), abs=1e-12)
+    assert np.linalg.norm(vector) == pytest.approx(1.0)
+
+
+def test_lowest_eigenpair_of_an_empty_band_is_not_ok_and_lowest_mode_says_why():
+    band = np.zeros((3, 0), order="F")
+    *_, ok = fast.lowest_eigenpair(band, linalg.INVERSE_ITERATIONS)
+    assert not ok
+    with pytest.raises(ValueError, match="no free DOFs"):
+        linalg.lowest_mode(BandedTangent(band))
+
+
+def test_lanczos_path_terminates_on_a_singular_matrix():
+    """200 unknowns, kd = 13 (the shift-invert Lanczos path): the identity with one zero on
+    its diagonal, whose lowest eigenvalue is 0 (the reviewer's hanging case)."""
+    m, kd = 200, 13
+    band = np.zeros((kd + 1, m), order="F")
+    band[0] = 1.0
+    band[0, 57] = 0.0
+    value, vector = linalg.lowest_mode(BandedTangent(band))
+    assert value == pytest.approx(0.0, abs=1e-12)
+    assert abs(vector[57]) == pytest.approx(1.0, rel=1e-9)

@@ -5,6 +5,8 @@ import numpy as np
 import pytest
 
 import scaledskin
+from scaledskin.solve.newton import SolverSettings
+from scaledskin.solve.status import Status
 from scaledskin.studies import landscape as landscape_module
 from scaledskin.studies.landscape import PROBE_SETTINGS, _compression_steps, bare_mode_energy
 
@@ -66,3 +68,15 @@ def test_u0_of_a_bare_landscape_is_its_own_compression(paper_strip):
     # U* = U / U0 is 1 at the start mode I, a state of the sweep (the bare strip is its own
     # bare design; the probe there carries no load, so re-solving it moves U by round-off)
     assert np.abs(result.U_star - 1.0).min() < 1e-6
+
+
+def test_a_landscape_whose_start_compression_fails_reports_it(paper_strip):
+    """One Newton iteration and one cut cannot compress the strip: the landscape says so
+    with the compression's own status, and no probe state (before, it probed from wherever
+    the compression stopped, or raised IndexError)."""
+    settings = SolverSettings(max_iterations=1, max_cuts=1)
+    result = scaledskin.landscape(paper_strip, end_shortening_star=0.1, steps=16,
+                                  settings=settings)
+    assert result.status is Status.DIVERGED
+    assert result.message.startswith("start compression")
+    assert len(result.delta_T_star) == 0 and not result.modes and not result.jammed

@@ -112,7 +112,6 @@ def compiled_potential(model) -> CompiledPotential | None:
 
     def evaluation(parts, gradient, band):
         u_m, u_p = float(parts[0]), float(parts[1])
-        tangent = BandedTangent(band) if band.shape[1] else None
-        return Evaluation(u_m + u_p, u_m, 0.0, gradient, tangent, None, u_p)
+        return Evaluation(u_m + u_p, u_m, 0.0, gradient, BandedTangent(band), None, u_p)
 
     return CompiledPotential(data, layout.kd, layout.size, evaluation)

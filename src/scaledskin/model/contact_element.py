@@ -50,7 +50,7 @@ class ContactElements:
     def terms(self, q: np.ndarray, with_hessian: bool = True) -> ContactTerms:
         """Energy, derivatives and records of the touching pairs at ``q``."""
         u, dofs, gradient, hessian, table = self.packed.energy_gradient_hessian(q)
-        if table.ints.shape[0] < len(dofs):  # keep the pairs with a penetrating vertex
-            touching = np.unique(table.ints[:, 0])
+        touching = np.unique(table.ints[:, 0])  # the pairs with a penetrating vertex
+        if len(touching) < len(dofs):
             dofs, gradient, hessian = dofs[touching], gradient[touching], hessian[touching]
         return ContactTerms(float(u), dofs, gradient, hessian, table)

@@ -1,4 +1,4 @@
-"""Compiled numerics for compiled Newton solves: a band Cholesky and its solve.
+"""Compiled band numerics: a band Cholesky and its solve, and the lowest eigenpair.
 
 A compiled Newton solve (:mod:`scaledskin.studies.fast_newton`) runs the iteration of
 :func:`.newton.newton` in one compiled call and needs its linear algebra compiled too.
@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["CONVERGED", "HANDOVER", "NOT_CONVERGED", "band_cholesky", "band_solve"]
+__all__ = ["CONVERGED", "HANDOVER", "NOT_CONVERGED", "band_cholesky", "band_solve",
+           "lowest_eigenpair"]
 
 CONVERGED, NOT_CONVERGED, HANDOVER = 0, 1, 2
 
@@ -92,15 +93,22 @@ def _bracket(band):
     ``A - high I`` not, and ``high - low <= 1e-2 |low|`` or so: the lowest eigenvalue lies
     in between. Bisection by powers of two, then halving: each test is one band Cholesky."""
     kd1, n = band.shape
+    tiny = np.finfo(np.float64).tiny
+    if n == 0:
+        return 0.0, 0.0, band.copy(), False
     factor, info = _factor_shifted(band, 0.0)
     if info == 0:  # 0 < lambda_1 <= min diagonal
         high = band[0, 0]
         for i in range(n):
             high = min(high, band[0, i])
         low = 0.0
-        probe = high * 2.0 ** -60
-        while high > 2.0 * probe:  # geometric, between probe and high
-            mid = np.sqrt(probe * high)
+        probe = max(high * 2.0 ** -60, tiny)
+        for _ in range(64):  # geometric, between probe and high
+            if not high > 2.0 * probe:
+                break
+            mid = np.sqrt(probe) * np.sqrt(high)
+            if not probe < mid < high:
+                break
             trial, trial_info = _factor_shifted(band, mid)
             if trial_info == 0:
                 probe, low, factor = mid, mid, trial
@@ -116,14 +124,18 @@ def _bracket(band):
                 if i - d >= 0:
                     radius += abs(band[d, i - d])
             bound = max(bound, radius - band[0, i])
-        bound = bound * (1.0 + 1e-8) + 1e-300
+        bound = max(bound * (1.0 + 1e-8), 2.0 ** 60 * tiny)
         low, high = -bound, 0.0
         factor, info = _factor_shifted(band, low)
         if info != 0:
             return low, high, factor, False
-        near = bound * 2.0 ** -60
-        while -low > 2.0 * near:  # geometric, on the distance below 0
-            mid = -np.sqrt(-low * near)
+        near = max(bound * 2.0 ** -60, tiny)
+        for _ in range(64):  # geometric, on the distance below 0
+            if not -low > 2.0 * near:
+                break
+            mid = -np.sqrt(-low) * np.sqrt(near)
+            if not low < mid < -near:
+                break
             trial, trial_info = _factor_shifted(band, mid)
             if trial_info == 0:
                 low, factor = mid, trial
@@ -146,9 +158,11 @@ def lowest_eigenpair(band, max_iterations):
     """Lowest eigenvalue and unit eigenvector of the symmetric lower ``band`` by inverse
     iteration about a shift just below it (:func:`_bracket`), then *verified*:
     ``A - (lambda - tol) I`` must factorise, so no eigenvalue lies below the one found.
-    Returns ``(value, vector, ok)``; ``ok`` is False when it did not converge or failed the
-    check (two nearly equal lowest eigenvalues), and the caller falls back to a library
-    eigensolver."""
+    Returns ``(value, vector, ok)``; ``ok`` is False when the bracket or the iteration
+    failed (nearly equal lowest eigenvalues converge too slowly; a singular or empty matrix
+    may not bracket) or the check did, and the caller falls back to a library eigensolver.
+    The check verifies the eigenvalue; where the two lowest are within round-off of each
+    other the vector is some unit vector of their plane."""
     kd1, n = band.shape
     sigma, _, factor, ok = _bracket(band)
     if not ok:

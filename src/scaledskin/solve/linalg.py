@@ -108,6 +108,8 @@ def lowest_mode(matrix) -> tuple[float, np.ndarray]:
     wide bands (where the written-out Cholesky is slower than LAPACK's), by LAPACK's banded
     eigensolver or shift-invert Lanczos."""
     band = matrix.band
+    if band.shape[1] == 0:
+        raise ValueError("lowest_mode of an empty matrix (no free DOFs)")
     if band.shape[0] - 1 <= INVERSE_ITERATION_MAX_KD:
         value, vector, ok = fast.lowest_eigenpair(np.asfortranarray(band), INVERSE_ITERATIONS)
         if ok:
@@ -133,11 +135,16 @@ def _below_lowest(band: np.ndarray):
     for d in range(1, kd + 1):
         radius[:m - d] += np.abs(band[d, :m - d])
         radius[d:] += np.abs(band[d, :m - d])
-    high = max(float(np.max(radius - band[0])), 1e-300) * (1.0 + 1e-8)
-    low = high * 2.0 ** -60  # not positive definite below (the factorisation failed at 0)
+    tiny = np.finfo(float).tiny
+    high = max(float(np.max(radius - band[0])) * (1.0 + 1e-8), 2.0 ** 60 * tiny)
+    low = max(high * 2.0 ** -60, tiny)  # not positive definite below (it failed at 0)
     best = None
-    while high > 2.0 * low:
-        mid = np.sqrt(low * high)
+    for _ in range(64):
+        if not high > 2.0 * low:
+            break
+        mid = np.sqrt(low) * np.sqrt(high)
+        if not low < mid < high:
+            break
         shifted_band = band.copy()
         shifted_band[0] += mid
         factor, info = lapack.dpbtrf(shifted_band, lower=1)
@@ -167,10 +174,11 @@ def _lowest_by_lanczos(band: np.ndarray) -> tuple[float, np.ndarray]:
 
     operator = scipy.sparse.linalg.LinearOperator((m, m), matvec=matvec, dtype=float)
     inverse = scipy.sparse.linalg.LinearOperator((m, m), matvec=solve, dtype=float)
-    values, vectors = scipy.sparse.linalg.eigsh(operator, k=1, sigma=sigma, which="LM",
-                                                OPinv=inverse, v0=np.ones(m), tol=0.0)
-    vector = vectors[:, 0]
-    return float(values[0]), vector / np.linalg.norm(vector)
+    with np.errstate(under="ignore"):  # the converged Krylov vectors' tiny components
+        values, vectors = scipy.sparse.linalg.eigsh(operator, k=1, sigma=sigma, which="LM",
+                                                    OPinv=inverse, v0=np.ones(m), tol=0.0)
+        vector = vectors[:, 0]
+        return float(values[0]), vector / np.linalg.norm(vector)
 
 
 def solve_indefinite(matrix, rhs: np.ndarray) -> np.ndarray | None:

@@ -71,7 +71,7 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
                                 definite=True)
         residual = float(np.max(np.abs(ev.gradient[free] * s)) / (level * scale_e))
         q, ev, step = _line_search(problem, q, ev, d * s, s, residual, level * scale_e, True,
-                                   descent_settings)
+                                   descent_settings, downhill=not definite)
         if step == 0.0:
             break
     level = load_level(ev.gradient, free, problem.scale, scale_e)

@@ -242,21 +242,29 @@ def _scaled_residual(ev, free, s_free, level) -> float:
     return float(np.max(np.abs(ev.gradient[free] * s_free), initial=0.0) / level)
 
 
-def _line_search(problem, q, ev, dq, s_free, residual, level, descent, settings):
+def _line_search(problem, q, ev, dq, s_free, residual, level, descent, settings,
+                 downhill=False):
     """Backtrack the Newton step. Where the step descends the energy (a positive definite
     or shifted tangent), the energy must decrease (Armijo), judged from the energy alone;
     otherwise (unstable states of a constrained path) the scaled residual is the merit.
-    The gradient and tangent are computed at the accepted point only."""
+    ``downhill``: the step is known to lower the energy although its slope may be zero or
+    round-off positive (the descent's step off a saddle along the lowest mode), so any
+    decrease of the energy is accepted. The gradient and tangent are computed at the
+    accepted point only."""
     free = problem.free
     slope = float(ev.gradient[free] @ dq)
-    descent = descent and slope < 0.0
+    if downhill:
+        slope = min(slope, 0.0)
+    descent = (descent and slope < 0.0) or downhill
     step, best = 1.0, None
     for _ in range(settings.line_search_steps):
         trial = q.copy()
         trial[free] += step * dq
         if descent:
             energy = problem.energy(trial)
-            if np.isfinite(energy) and energy <= ev.energy + 1e-4 * step * slope:
+            accepted = (energy < ev.energy if downhill and slope == 0.0
+                        else energy <= ev.energy + 1e-4 * step * slope)
+            if np.isfinite(energy) and accepted:
                 return trial, problem.evaluate(trial, True), step
             if np.isfinite(energy) and (best is None or energy < best[0]):
                 best = (energy, trial, step)

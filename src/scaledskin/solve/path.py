@@ -2,7 +2,8 @@
 
 A path is a sequence of converged states at increasing values of one parameter ``t`` (the
 end shortening, a probe displacement, ...) that the caller imposes through
-``prescribe(q, t)``. Each step starts from a secant predictor; a step that does not converge
+``prescribe(q, t)``. Each step starts from a predictor (a parabola through the last three
+states, or the secant; :class:`~.newton.SolverSettings`); a step that does not converge
 is halved and retried from the last converged state, and the step grows back after easy
 steps. At every converged state the tangent on the free DOFs is tested for positive
 definiteness (the Newton solve's last Cholesky factorisation): if it is not, the state is

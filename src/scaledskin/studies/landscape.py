@@ -219,7 +219,12 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     delta_l = end_shortening_star * length
     start = compress(design, to=delta_l, steps=_compression_steps(end_shortening_star),
                      settings=settings)
-    if not design.scales and design.bond is None and start.status is Status.CONVERGED:
+    if start.status is not Status.CONVERGED:  # no start mode: nothing to probe
+        result = _unprobed(design, start, settings, end_shortening_star)
+        if settings.raise_on_failure:
+            raise StudyFailed(result)
+        return result
+    if not design.scales and design.bond is None:
         u0 = float(start.energy[-1])  # a bare design's own mode I is its U0
     else:
         u0 = bare_mode_energy(design, end_shortening_star, settings)
@@ -241,13 +246,29 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     return result
 
 
-def _status(across, outward) -> Status:
-    """The study's status: the sweep across decides (``jammed`` when its probe force passed
-    the jam threshold); the outward sweep, beyond the start mode, only adds context, so its
-    jam is no failure (it is in the message), while any other way of stopping is."""
-    if across.status is not Status.CONVERGED:
+def _unprobed(design, start, settings, star) -> LandscapeResult:
+    """The result of a landscape whose start compression failed: its status and message,
+    no probe states."""
+    empty = np.zeros(0)
+    return LandscapeResult(
+        design=design, model=start.model, end_shortening_star=star, delta_T_star=empty,
+        F_T_star=empty, U_star=empty, n_contacts=np.zeros(0, dtype=int),
+        branch=np.zeros(0, dtype=int), states=(), contacts=(), modes=(), bifurcations=(),
+        jammed=False, status=start.status,
+        message=f"start compression to delta_L* = {star:g}: {start.message}",
+        U0=float("nan"), settings=settings)
+
+
+def _status(across, outward, past_mirror: bool) -> Status:
+    """The study's status. The sweep across decides, up to the mirrored mode I: a jam there
+    is the ``jammed`` verdict. Beyond the mirror (the rest of the across sweep) and beyond
+    the start mode (the outward sweep) the probe only adds context, so a jam there is no
+    failure (it is in the message); any other way of stopping is."""
+    context = (Status.CONVERGED, Status.JAMMED)
+    if across.status is not Status.CONVERGED and not (past_mirror
+                                                      and across.status in context):
         return across.status
-    if outward.status not in (Status.CONVERGED, Status.JAMMED):
+    if outward.status not in context:
         return outward.status
     return Status.CONVERGED
 
@@ -269,11 +290,12 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     # jammed: the probe could not carry the strip across to the mirrored mode I
     reached = (across.points[-1].t - y0) / membrane.length if across.points else 0.0
     start_star = (start.mid_deflection[-1]) / membrane.length
-    jammed = across.status != "converged" and reached * np.sign(start_star) > -abs(start_star)
+    past_mirror = reached * np.sign(start_star) <= -abs(start_star)
+    jammed = across.status is not Status.CONVERGED and not past_mirror
     modes = _find_modes(model, t_star, f_star, u_star, states, settings)
     bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
-    status = _status(across, outward)
+    status = _status(across, outward, past_mirror)
     message = "; ".join(f"{name} sweep: {p.message}" for name, p in
                         (("across", across), ("outward", outward)) if p.message)
     return LandscapeResult(
