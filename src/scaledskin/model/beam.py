@@ -176,6 +176,7 @@ def _set_add(q, dofs, offsets, l0, c0, s0, ea, ei, position, gradient, band):
     kd = band.shape[0] - 1
     g, h = np.empty(6), np.empty((6, 6)) if want_h else np.empty((0, 0))
     x, v, o = np.empty(6), np.empty((4, 6)), np.empty(4)
+    pos = np.empty(6, dtype=np.int64)
     total = 0.0
     for e in range(dofs.shape[0]):
         _ends(q, dofs, offsets, e, x, o)
@@ -187,11 +188,13 @@ def _set_add(q, dofs, offsets, l0, c0, s0, ea, ei, position, gradient, band):
             gradient[dofs[e, a]] += g[a]
         if want_h:
             for a in range(6):
-                pa = position[dofs[e, a]]
+                pos[a] = position[dofs[e, a]]
+            for a in range(6):
+                pa = pos[a]
                 if pa < 0:
                     continue
                 for b in range(6):
-                    pb = position[dofs[e, b]]
+                    pb = pos[b]
                     if 0 <= pb <= pa:
                         if pa - pb > kd:
                             raise ValueError("beam coupling outside the tangent's band")

@@ -25,22 +25,24 @@ CONVERGED, NOT_CONVERGED, HANDOVER = 0, 1, 2
 @njit(cache=True)
 def band_cholesky(factor):
     """Cholesky of the lower band ``factor`` (kd + 1, m) in place; 0, or the 1-based column
-    whose pivot is not positive (NaN included)."""
+    whose pivot is not positive (NaN included). Right-looking: each column, once scaled,
+    updates the triangle of the next ``kd`` columns (LAPACK's ``dpbtf2`` order)."""
     kd1, n = factor.shape
     kd = kd1 - 1
     for j in range(n):
         d = factor[0, j]
-        for k in range(max(0, j - kd), j):
-            d -= factor[j - k, k] ** 2
         if not d > 0.0 or not np.isfinite(d):
             return j + 1
         d = np.sqrt(d)
         factor[0, j] = d
-        for i in range(j + 1, min(n, j + kd + 1)):
-            s = factor[i - j, j]
-            for k in range(max(0, i - kd), j):
-                s -= factor[i - k, k] * factor[j - k, k]
-            factor[i - j, j] = s / d
+        last = min(kd, n - 1 - j)
+        for a in range(1, last + 1):
+            factor[a, j] /= d
+        for a in range(1, last + 1):
+            la = factor[a, j]
+            column = j + a
+            for b in range(a, last + 1):
+                factor[b - a, column] -= la * factor[b, j]
     return 0
 
 
