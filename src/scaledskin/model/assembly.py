@@ -62,6 +62,14 @@ class MembranePoint:
                            self.offset[0], self.offset[1])
         return np.array([x, y])
 
+    def heights(self, states: np.ndarray) -> np.ndarray:
+        """Current y of the point in each of the states (k, n_dof), length units: the rigid
+        map's y, ``Y + sin(Theta) o_x + cos(Theta) o_y``, for all states at once."""
+        states = np.asarray(states)
+        theta = states[:, self.dofs[2]]
+        return (states[:, self.dofs[1]] + np.sin(theta) * self.offset[0]
+                + np.cos(theta) * self.offset[1])
+
 
 @dataclass(frozen=True, eq=False)
 class Model:

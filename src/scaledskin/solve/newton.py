@@ -11,6 +11,7 @@ not an exception.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -77,8 +78,7 @@ class SolverSettings:
             raise ValueError(f"predictor = {self.predictor!r}: choose 'parabola' or 'secant'")
 
 
-@dataclass(frozen=True)
-class NewtonResult:
+class NewtonResult(NamedTuple):
     """Outcome of one Newton solve; ``evaluation`` is the objective at ``q``.
 
     ``started_unstable``: the tangent at the start (the predictor) was not positive

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -30,8 +31,7 @@ from .status import Status
 __all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
 
 
-@dataclass(frozen=True)
-class PathPoint:
+class PathPoint(NamedTuple):
     """One converged state: parameter ``t``, DOFs ``q``, its ``evaluation``, the Newton
     iterations it took, whether its tangent is positive definite, its contact count."""
 

@@ -180,8 +180,9 @@ def _result(design, model, path: PathResult, to, steps, settings) -> Compression
         energy=np.array([e.energy for e in ev]),
         membrane_energy=np.array([e.membrane_energy for e in ev]),
         contact_energy=np.array([e.contact_energy for e in ev]),
-        mid_deflection=np.array([model.midpoint.position(p.q)[1] - mid0 for p in pts]),
-        n_contacts=np.array([len(e.contacts) for e in ev], dtype=int),
+        mid_deflection=(model.midpoint.heights(np.array([p.q for p in pts])) - mid0
+                        if pts else np.zeros(0)),
+        n_contacts=np.array([p.contacts for p in pts], dtype=int),
         stable=np.array([p.stable for p in pts], dtype=bool),
         iterations=np.array([p.iterations for p in pts], dtype=int),
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),

@@ -278,7 +278,8 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     n = model.n_dof
     points = list(reversed(outward.points[1:])) + list(across.points)
     branch = np.array([0] * (len(outward.points) - 1) + [1] * len(across.points))
-    y = np.array([model.midpoint.position(p.q[:n])[1] for p in points])
+    y = (model.midpoint.heights(np.array([p.q[:n] for p in points])) if points
+         else np.zeros(0))
     f_t = np.array([p.evaluation.gradient[n] for p in points])
     # the strip's energy, without the probe spring's
     u = np.array([p.evaluation.membrane_energy + p.evaluation.contact_energy for p in points])
@@ -301,7 +302,7 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     return LandscapeResult(
         design=design, model=model, end_shortening_star=star, delta_T_star=t_star,
         F_T_star=f_star, U_star=u_star,
-        n_contacts=np.array([len(points[i].evaluation.contacts) for i in order]),
+        n_contacts=np.array([points[i].contacts for i in order], dtype=int),
         branch=branch[order], states=states,
         contacts=tuple(points[i].evaluation.contacts for i in order), modes=tuple(modes),
         bifurcations=bifurcations, jammed=jammed, status=status, message=message, U0=u0,
