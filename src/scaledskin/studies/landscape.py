@@ -134,7 +134,7 @@ def _compression_steps(end_shortening_star: float) -> int:
     return max(20, int(200 * end_shortening_star))
 
 
-def _mode_at(model, q: np.ndarray, settings: SolverSettings) -> tuple[bool, float]:
+def _mode_at(model, problem, q: np.ndarray, settings: SolverSettings) -> tuple[bool, float]:
     """Stability of the free system (no probe) at a mode.
 
     From ``q``, the probe state nearest the zero of ``F_T``, the free system descends the
@@ -143,7 +143,6 @@ def _mode_at(model, q: np.ndarray, settings: SolverSettings) -> tuple[bool, floa
     tangent. From an unstable mode it slides away to another state. Returns the verdict
     and the lowest eigenvalue of the scaled free tangent at the mode.
     """
-    problem = compression_problem(model)
     result = newton(problem, q, settings)
     moved = abs(model.midpoint.position(result.q)[1] - model.midpoint.position(q)[1])
     stable = bool(result.converged and moved < 0.01 * model.design.membrane.length
@@ -156,12 +155,13 @@ def _mode_at(model, q: np.ndarray, settings: SolverSettings) -> tuple[bool, floa
 
 def _find_modes(model, t_star, f_star, u_star, states, settings) -> list[Mode]:
     modes = []
+    free_problem = compression_problem(model)  # the strip without the probe
     a, b = f_star[:-1], f_star[1:]
     for i in np.flatnonzero(((a < 0) & (b >= 0)) | ((a > 0) & (b <= 0))):
         w = f_star[i] / (f_star[i] - f_star[i + 1])
         slope = (f_star[i + 1] - f_star[i]) / (t_star[i + 1] - t_star[i])
         q_mode = states[i if w < 0.5 else i + 1][:model.n_dof]
-        stable, lowest = _mode_at(model, q_mode, settings)
+        stable, lowest = _mode_at(model, free_problem, q_mode, settings)
         modes.append(Mode(classify_mode(model, q_mode), float(t_star[i] + w * (t_star[i + 1]
                           - t_star[i])), float(u_star[i] + w * (u_star[i + 1] - u_star[i])),
                           stable, bool(slope > 0), lowest))
