@@ -54,9 +54,14 @@ def _smooth():
 
 
 def _on_path(point):
+    """On the closed-form path t = x + 4 c x^3 / k, within what the convergence test
+    promises: the Newton step from the state is at most the increment tolerance (1e-8, scale
+    1), so x is that close to the path's x, and t(x) within t'(x) = 1 + 12 c x^2 / k times
+    it (doubled for the step's own error)."""
     t, x = point.q
+    allowed = 2e-8 * (1 + 12 * C4 * x**2 / K)
     return t + 0.0 == pytest.approx(point.t, abs=1e-15) and abs(
-        x + 4 * C4 * x**3 / K - t) < 1e-9
+        x + 4 * C4 * x**3 / K - t) < allowed
 
 
 def test_follows_the_known_path():

@@ -3,9 +3,10 @@
 The solver sees a :class:`~.problem.Problem` and never changes it. Each iteration
 factorises the banded tangent once (:mod:`.linalg`); the line search's trials evaluate the
 energy only, and the gradient and tangent are computed at the accepted point alone.
-Convergence needs both the scaled residual and the scaled increment below their tolerances
-(residuals in units of ``energy_scale``, increments in ``dof_scale``). Failure is a status,
-not an exception.
+A state is converged when both its scaled residual and the scaled Newton step from it are
+below their tolerances (residuals in units of ``energy_scale``, increments in
+``dof_scale``): both are judged at the state returned, whose tangent was factorised, so
+``definite`` is that state's own stability. Failure is a status, not an exception.
 """
 
 from __future__ import annotations
@@ -210,17 +211,19 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
                 return NewtonResult(q, ev, False, iteration, residual, started_unstable,
                                     definite, finite)
             size = float(np.abs(dq / s_free).max())
+            # converged at q: its residual within tolerance (or round-off, judged with its
+            # own tangent) and the Newton step from it too
+            _, _, within = _measures(ev.gradient, is_free, free, scale, energy_scale, q,
+                                     _diagonal(ev.tangent), tolerance)
+            if within and size <= settings.increment_tolerance:
+                return NewtonResult(q, ev, True, iteration, residual, started_unstable,
+                                    definite)
             if size > MAX_STEP:  # a near-singular tangent: keep the step physical
                 dq *= MAX_STEP / size
-                size = MAX_STEP
-            diagonal = _diagonal(ev.tangent)
-            q, ev, step = _line_search(problem, q, ev, dq, s_free, residual, level,
-                                       descent, settings)
-            level, residual, within = _measures(ev.gradient, is_free, free, scale,
-                                                energy_scale, q, diagonal, tolerance)
-            if within and step * size <= settings.increment_tolerance:
-                return NewtonResult(q, ev, True, iteration + 1, residual, started_unstable,
-                                    definite)
+            q, ev, _ = _line_search(problem, q, ev, dq, s_free, residual, level, descent,
+                                    settings)
+            level, residual, _ = _measures(ev.gradient, is_free, free, scale, energy_scale,
+                                           q, _NO_DIAGONAL, tolerance)
     return NewtonResult(q, ev, False, settings.max_iterations, residual, started_unstable,
                         definite)
 

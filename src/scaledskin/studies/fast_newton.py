@@ -83,10 +83,13 @@ def newton_kernel(data, q0, free, is_free, scale, energy_scale, kd, m,
             if not np.isfinite(dq[k]):
                 return HANDOVER, q, parts, gradient, band, iteration, residual, definite
             size = max(size, abs(dq[k] / s_free[k]))
+        # converged at q: its residual (judged with its own tangent) and the step from it
+        _, _, within = _measures(gradient, is_free, free, scale, energy_scale, q, band[0],
+                                 tolerance)
+        if within and size <= increment_tolerance:
+            return CONVERGED, q, parts, gradient, band, iteration, residual, definite
         if size > max_step:  # a near-singular tangent: keep the step physical
             dq *= max_step / size
-            size = max_step
-        diagonal = band[0].copy()
         slope = 0.0
         for k in range(dq.shape[0]):
             slope += gradient[free[k]] * dq[k]
@@ -132,9 +135,7 @@ def newton_kernel(data, q0, free, is_free, scale, energy_scale, kd, m,
             return HANDOVER, q, parts, gradient, band, iteration, residual, definite
         total = parts[0] + parts[1]
         level, residual, within = _measures(gradient, is_free, free, scale, energy_scale, q,
-                                            diagonal, tolerance)
-        if within and step * size <= increment_tolerance:
-            return CONVERGED, q, parts, gradient, band, iteration + 1, residual, definite
+                                            empty, tolerance)
     return NOT_CONVERGED, q, parts, gradient, band, max_iterations, residual, definite
 
 
