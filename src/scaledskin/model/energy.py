@@ -56,11 +56,6 @@ def element_coordinates(model: Model, q: np.ndarray) -> np.ndarray:
     return model.beams.coordinates(q)
 
 
-def membrane_energy(model: Model, q: np.ndarray) -> float:
-    """Strain energy of the membrane and of the compliant bonds, force length."""
-    return sum(s.energy(q) for s in model.elements if s.kind != "probe")
-
-
 def energy(model: Model, q: np.ndarray) -> float:
     """Total potential at ``q``, force length (no derivatives)."""
     total = sum(s.energy(q) for s in model.elements)
