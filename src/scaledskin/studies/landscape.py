@@ -40,6 +40,8 @@ __all__ = ["LandscapeResult", "Mode", "landscape"]
 
 #: probe spring stiffness, in units of E A / L_m
 PROBE_STIFFNESS = 1e5
+#: Newton iterations between the checks of how far the stability descent of a mode moved
+MODE_CHUNK = 2
 #: |F_T*| beyond which the probe is judged jammed (contact forces growing without bound)
 JAM_FORCE_STAR = 2e3
 #: default settings of the probe: a probe that keeps failing is jammed, so give up sooner
@@ -140,12 +142,23 @@ def _mode_at(model, problem, q: np.ndarray, settings: SolverSettings) -> tuple[b
     From ``q``, the probe state nearest the zero of ``F_T``, the free system descends the
     energy (:func:`~scaledskin.solve.newton.newton` with the stability check). A stable
     mode is a local minimum: the descent converges next to it, to a positive definite
-    tangent. From an unstable mode it slides away to another state. Returns the verdict
-    and the lowest eigenvalue of the scaled free tangent at the mode.
+    tangent. From an unstable mode it slides away to another state; the descent runs in
+    chunks of :data:`MODE_CHUNK` Newton iterations (the iteration is memoryless, so the
+    iterates are those of one run) and stops once the mid-point is 1 % of ``L_m`` from the
+    mode: a state that far is not this mode. Returns the verdict and the lowest eigenvalue
+    of the scaled free tangent at the mode.
     """
-    result = newton(problem, q, settings)
-    moved = abs(model.midpoint.position(result.q)[1] - model.midpoint.position(q)[1])
-    stable = bool(result.converged and moved < 0.01 * model.design.membrane.length
+    reach = 0.01 * model.design.membrane.length
+    y_mode = model.midpoint.position(q)[1]
+    chunk = replace(settings, max_iterations=MODE_CHUNK)
+    result, spent = None, 0
+    while spent < settings.max_iterations:
+        result = newton(problem, q if result is None else result.q, chunk)
+        spent += max(result.iterations, 1)
+        moved = abs(model.midpoint.position(result.q)[1] - y_mode)
+        if result.converged or moved >= reach or not result.finite:
+            break
+    stable = bool(result.converged and moved < reach
                   and linalg.cholesky(result.evaluation.tangent) is not None)
     # the eigenvalue at the mode: where the descent settled if stable, else where it began
     ev = result.evaluation if stable else evaluate(model, q, True)
