@@ -1,10 +1,10 @@
 """The Newton solve (:func:`scaledskin.solve.newton.newton`) on small potentials built by
 hand, whose minimisers, saddles, gradients and Hessians are known in closed form."""
 
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from solver_fakes import Ev
 
 from scaledskin.model.tangent import BandedTangent
 from scaledskin.solve.newton import SolverSettings, newton
@@ -13,12 +13,6 @@ from scaledskin.solve.problem import Problem
 pytestmark = pytest.mark.unit
 
 
-@dataclass
-class Ev:
-    energy: float
-    gradient: np.ndarray
-    tangent: BandedTangent | None
-    n_contacts: int = 0
 
 
 def _problem(energy, gradient, hessian, n, prescribed_value=0.0, scale=1.0):

@@ -1,10 +1,10 @@
 """The path follower (:func:`scaledskin.solve.path.follow_path`) on one free DOF driven by a
 prescribed parameter, and its predictor, against closed forms."""
 
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
+from solver_fakes import Ev
 
 from scaledskin.model.tangent import BandedTangent
 from scaledskin.solve.newton import SolverSettings
@@ -17,12 +17,6 @@ pytestmark = pytest.mark.unit
 K, C4 = 2.0, 0.5
 
 
-@dataclass
-class Ev:
-    energy: float
-    gradient: np.ndarray
-    tangent: BandedTangent | None
-    n_contacts: int = 0
 
 
 def _problem(energy, gradient, curvature):

@@ -20,7 +20,14 @@ import dataclasses
 import numpy as np
 
 from . import linalg
-from .newton import NewtonResult, SolverSettings, _line_search, load_level, shifted_step
+from .newton import (
+    _NO_DIAGONAL,
+    NewtonResult,
+    SolverSettings,
+    _line_search,
+    _measures,
+    shifted_step,
+)
 
 __all__ = ["descend"]
 
@@ -64,16 +71,15 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
         size = np.max(np.abs(d))
         if size > TRUST_RADIUS:
             d *= TRUST_RADIUS / size
-        level = load_level(ev.gradient, free, problem.scale, scale_e) / scale_e
-        if (definite and np.max(np.abs(g_s)) <= settings.residual_tolerance * level
+        level, residual, _ = _measures(ev.gradient, problem.is_free, free, problem.scale,
+                                       scale_e, q, _NO_DIAGONAL, settings.residual_tolerance)
+        if (definite and residual <= settings.residual_tolerance
                 and np.max(np.abs(d)) <= settings.increment_tolerance):
-            return NewtonResult(q, ev, True, iteration, float(np.max(np.abs(g_s)) / level),
-                                definite=True)
-        residual = float(np.max(np.abs(ev.gradient[free] * s)) / (level * scale_e))
-        q, ev, step = _line_search(problem, q, ev, d * s, s, residual, level * scale_e, True,
+            return NewtonResult(q, ev, True, iteration, residual, definite=True)
+        q, ev, step = _line_search(problem, q, ev, d * s, residual, level, True,
                                    descent_settings, downhill=not definite)
         if step == 0.0:
             break
-    level = load_level(ev.gradient, free, problem.scale, scale_e)
-    residual = float(np.max(np.abs(ev.gradient[free] * s)) / level)
+    _, residual, _ = _measures(ev.gradient, problem.is_free, free, problem.scale, scale_e, q,
+                               _NO_DIAGONAL, settings.residual_tolerance)
     return NewtonResult(q, ev, False, max_iterations, residual)

@@ -136,14 +136,6 @@ def _direction(tangent, rhs: np.ndarray, scale: np.ndarray, descend: bool):
     return linalg.solve_indefinite(tangent, rhs), False, False
 
 
-def load_level(gradient: np.ndarray, free: np.ndarray, scale: np.ndarray,
-               energy_scale: float) -> float:
-    """``W``: the energy scale plus the largest scaled reaction on the prescribed DOFs."""
-    reactions = np.abs(gradient * scale)
-    reactions[free] = 0.0
-    return energy_scale + float(reactions.max())
-
-
 @njit(cache=True)
 def _measures(gradient, is_free, free, scale, energy_scale, q, diagonal, tolerance):
     """Load level ``W``, the largest scaled residual ``|g_i| s_i / W`` on the free DOFs, and
@@ -220,7 +212,7 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
                                     definite)
             if size > MAX_STEP:  # a near-singular tangent: keep the step physical
                 dq *= MAX_STEP / size
-            q, ev, _ = _line_search(problem, q, ev, dq, s_free, residual, level, descent,
+            q, ev, _ = _line_search(problem, q, ev, dq, residual, level, descent,
                                     settings)
             level, residual, _ = _measures(ev.gradient, is_free, free, scale, energy_scale,
                                            q, _NO_DIAGONAL, tolerance)
@@ -241,11 +233,17 @@ def _diagonal(tangent) -> np.ndarray:
     return out
 
 
-def _scaled_residual(ev, free, s_free, level) -> float:
-    return float(np.max(np.abs(ev.gradient[free] * s_free), initial=0.0) / level)
+@njit(cache=True)
+def scaled_residual(gradient, free, scale, level):
+    """Largest scaled residual ``|g_i| s_i / W`` over the free DOFs, for a given load level
+    ``W`` (the line search keeps the start's); shared with the compiled Newton solve."""
+    worst = 0.0
+    for k in range(free.shape[0]):
+        worst = max(worst, abs(gradient[free[k]] * scale[free[k]]))
+    return worst / level
 
 
-def _line_search(problem, q, ev, dq, s_free, residual, level, descent, settings,
+def _line_search(problem, q, ev, dq, residual, level, descent, settings,
                  downhill=False):
     """Backtrack the Newton step. Where the step descends the energy (a positive definite
     or shifted tangent), the energy must decrease (Armijo), judged from the energy alone;
@@ -275,11 +273,11 @@ def _line_search(problem, q, ev, dq, s_free, residual, level, descent, settings,
             noise = 1e-12 * (abs(ev.energy) + abs(energy)) + 1e-300
             if np.isfinite(energy) and energy - ev.energy <= noise:
                 trial_ev = problem.evaluate(trial, True)
-                if _scaled_residual(trial_ev, free, s_free, level) < residual:
+                if scaled_residual(trial_ev.gradient, free, problem.scale, level) < residual:
                     return trial, trial_ev, step
         else:
             trial_ev = problem.evaluate(trial, True)
-            trial_res = _scaled_residual(trial_ev, free, s_free, level)
+            trial_res = scaled_residual(trial_ev.gradient, free, problem.scale, level)
             if np.isfinite(trial_res) and (best is None or trial_res < best[0]):
                 best = (trial_res, trial, step, trial_ev)
             if np.isfinite(trial_res) and trial_res <= (1.0 - 1e-4 * step) * residual:

@@ -25,7 +25,7 @@ from numba import njit
 
 from ..model.compiled import potential_energy, potential_terms
 from ..solve.fast import CONVERGED, HANDOVER, NOT_CONVERGED, band_cholesky, band_solve
-from ..solve.newton import MAX_STEP, NewtonResult, _measures
+from ..solve.newton import MAX_STEP, NewtonResult, _measures, scaled_residual
 
 __all__ = ["CompiledNewton", "newton_kernel"]
 
@@ -36,14 +36,6 @@ def _evaluate(data, q, n, kd, m):
     band = np.zeros((m, kd + 1)).T  # Fortran order, as the Python path stores it
     parts = potential_terms(data, q, gradient, band)
     return parts, gradient, band
-
-
-@njit(cache=True)
-def _scaled_residual(gradient, free, scale, level):
-    worst = 0.0
-    for k in range(free.shape[0]):
-        worst = max(worst, abs(gradient[free[k]] * scale[free[k]]))
-    return worst / level
 
 
 @njit(cache=True)
@@ -114,7 +106,7 @@ def newton_kernel(data, q0, free, is_free, scale, energy_scale, kd, m,
                 t_parts, t_gradient, t_band = _evaluate(data, trial, n, kd, m)
                 if t_parts[2] > 0.0:
                     return HANDOVER, q, parts, gradient, band, iteration, residual, definite
-                if _scaled_residual(t_gradient, free, scale, level) < residual:
+                if scaled_residual(t_gradient, free, scale, level) < residual:
                     found, evaluated = True, True
                     parts, gradient, band = t_parts, t_gradient, t_band
                     break
