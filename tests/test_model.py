@@ -213,3 +213,15 @@ def test_only_touching_pairs_are_contact_elements(paper_experiment):
     touching = np.unique(terms.table.ints[:, 0])
     assert len(terms.dofs) == len(touching) < len(candidates)
     assert np.all(np.abs(terms.gradient).max(axis=1) > 0)
+
+
+def test_node_positions_are_each_nodes_rigid_map(paper_experiment):
+    # all nodes at once equal each MembranePoint's own map, on a moved state in which
+    # bonded nodes (offsets from their body's reference point) turn with their body
+    model = build_model(paper_experiment)
+    rng = np.random.default_rng(3)
+    q = model.q_ref + 0.05 * rng.standard_normal(model.n_dof)
+    expected = np.array([p.position(q) for p in model.node_points])
+    np.testing.assert_allclose(model.node_positions(q), expected, rtol=0, atol=1e-13)
+    # a bonded node rides on a body: its offset is not zero
+    assert any(np.any(p.offset != 0.0) for p in model.node_points)

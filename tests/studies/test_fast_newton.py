@@ -87,13 +87,28 @@ def test_compiled_newton_hands_back_in_contact(paper_experiment):
     assert problem.compiled.newton(problem, q, SETTINGS) is None
 
 
-def test_compiled_newton_hands_back_on_an_indefinite_tangent(paper_strip):
-    # the straight strip compressed to 2 mm, 15 times its Euler shortening: unstable
+def test_compiled_newton_shifts_an_indefinite_tangent_as_python_does(paper_strip):
+    # the straight strip compressed to 2 mm, 15 times its Euler shortening: unstable, so
+    # the first steps are shifted ones (newton.shifted_step) until the strip has buckled
     model = build_model(paper_strip)
     problem = compression_problem(model)
     q = problem.prescribe(model.q_ref, 2.0)
     assert linalg.cholesky(evaluate(model, q, True).tangent) is None
-    assert problem.compiled.newton(problem, q, SETTINGS) is None
+    fast, slow = _compare(problem, q)
+    assert slow.started_unstable and fast.started_unstable
+    assert slow.converged and slow.definite is True
+    # stopped while still shifting: the unconverged iterates agree too
+    fast, slow = _compare(problem, q, SolverSettings(max_iterations=1))
+    assert slow.definite is False and not slow.converged
+
+
+def test_compiled_newton_hands_back_an_indefinite_tangent_without_the_stability_check(
+        paper_strip):
+    model = build_model(paper_strip)
+    problem = compression_problem(model)
+    q = problem.prescribe(model.q_ref, 2.0)
+    settings = SolverSettings(stability_check=False)
+    assert problem.compiled.newton(problem, q, settings) is None
 
 
 def test_compress_is_the_same_with_and_without_the_compiled_solve(paper_strip, monkeypatch):

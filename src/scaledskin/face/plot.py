@@ -49,7 +49,7 @@ def compression_curve(result: CompressionResult, path: Path) -> Path:
 
 def membrane_line(model: Model, q: np.ndarray) -> np.ndarray:
     """Current (x, y) of every membrane node, (n, 2), length units."""
-    return np.array([p.position(q) for p in model.node_points])
+    return model.node_positions(q)
 
 
 def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=None):

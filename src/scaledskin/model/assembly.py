@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -22,7 +23,7 @@ from .bond import BondSet, layer_stiffness
 from .contact_element import ContactElements
 from .geometry import arc_points, rotation
 from .layout import ScalePlacement, bonded_regions, free_segments, placements
-from .rigid import place
+from .rigid import place, place_points
 from .tangent import LayoutCache
 
 __all__ = ["Body", "MembranePoint", "Model", "build_model"]
@@ -95,6 +96,18 @@ class Model:
     layouts: LayoutCache = field(repr=False)
     element_s: np.ndarray | None = None  # (n_e, 2) reference arc length of element ends
     probe_dof: int | None = None
+
+    @cached_property
+    def _node_maps(self) -> tuple[np.ndarray, np.ndarray]:
+        """(k, 3) DOFs and (k, 2) offsets of :attr:`node_points`, for the vectorised map."""
+        return (np.array([p.dofs for p in self.node_points], dtype=np.int64).reshape(-1, 3),
+                np.array([p.offset for p in self.node_points], dtype=float).reshape(-1, 2))
+
+    def node_positions(self, q: np.ndarray) -> np.ndarray:
+        """(k, 2) current (x, y) of every membrane node, length units: the rigid map of
+        :class:`MembranePoint` for all nodes at once."""
+        dofs, offsets = self._node_maps
+        return place_points(np.asarray(q, dtype=float), dofs, offsets)
 
     @property
     def beams(self) -> BeamSet:

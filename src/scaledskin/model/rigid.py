@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["place", "pull_back"]
+__all__ = ["place", "place_points", "pull_back"]
 
 
 @njit(cache=True)
@@ -39,6 +39,19 @@ def place(x, y, theta, ox0, oy0):
     ox = c * ox0 - s * oy0
     oy = s * ox0 + c * oy0
     return x + ox, y + oy, ox, oy
+
+
+@njit(cache=True)
+def place_points(q, dofs, offsets):
+    """:func:`place` for many points: ``dofs`` (k, 3) their bodies' ``(X, Y, Theta)`` DOFs
+    in ``q``, ``offsets`` (k, 2) their reference offsets (length). Returns (k, 2) current
+    positions, length."""
+    out = np.empty((dofs.shape[0], 2))
+    for k in range(dofs.shape[0]):
+        x, y, _, _ = place(q[dofs[k, 0]], q[dofs[k, 1]], q[dofs[k, 2]],
+                           offsets[k, 0], offsets[k, 1])
+        out[k, 0], out[k, 1] = x, y
+    return out
 
 
 @njit(cache=True)

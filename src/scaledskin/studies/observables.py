@@ -16,7 +16,7 @@ __all__ = ["adjacent_pairs", "classify_mode", "closed_gaps", "curvature_profile"
 
 def _deflection(model: Model, q: np.ndarray) -> np.ndarray:
     """Transverse displacement of every membrane node, length."""
-    return np.array([p.position(q)[1] - p.position(model.q_ref)[1] for p in model.node_points])
+    return model.node_positions(q)[:, 1] - model.node_positions(model.q_ref)[:, 1]
 
 
 def classify_mode(model: Model, q: np.ndarray) -> str | None:
