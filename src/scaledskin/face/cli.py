@@ -133,5 +133,165 @@ def reproduce_command(out: Path, only: tuple[str, ...], quiet: bool) -> None:
                f"report: {out / 'report.md'}")
 
 
+def _progress_bar(total: int, quiet: bool, desc: str):
+    return tqdm(total=total, desc=desc, unit="design", disable=quiet, smoothing=0.1)
+
+
+def _sweep_progress(bar):
+    def update(p):
+        bar.set_postfix_str(f"done {p.done}, failed {p.failed}, running {p.running}",
+                            refresh=False)
+        bar.update(1)
+
+    return update
+
+
+@main.command("sweep")
+@click.argument("sweep_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="the store file (SQLite; created if missing, resumed if not)")
+@click.option("--workers", type=click.IntRange(min=0), default=None,
+              help="local worker processes [default: every core; 0: in this process]")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="a running dask.distributed scheduler, e.g. tcp://host:8786")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: str | None,
+                  quiet: bool) -> None:
+    """Compute every design of SWEEP_FILE (TOML) that the store --out lacks.
+
+    Each design is committed as it finishes; a sweep stopped at any moment and started
+    again with the same command computes only what is missing. Exits 0 when every design
+    has its row (failed designs included: their status is in the table)."""
+    from ..sweep import SweepError, StoreError, load_sweep
+    from ..sweep.run import sweep
+
+    try:
+        spec = load_sweep(sweep_file)
+    except SweepError as exc:
+        _fail(str(exc))
+    bar = None
+
+    def start(todo: int, stored: int) -> None:
+        nonlocal bar
+        where = scheduler or f"{workers if workers is not None else 'all'} local workers"
+        click.echo(f"{len(spec)} grid points, {stored} already in {out}, {todo} to compute "
+                   f"on {where}", err=True)
+        bar = _progress_bar(todo, quiet, "sweep")
+
+    try:
+        summary = sweep(spec, out, workers=workers, scheduler=scheduler,
+                        progress=lambda p: _sweep_progress(bar)(p), on_start=start)
+    except StoreError as exc:
+        _fail(str(exc))
+    except RuntimeError as exc:
+        _fail(str(exc))
+    except KeyboardInterrupt:
+        _fail(f"interrupted; every finished design is in {out}: run the same command again "
+              "to compute the rest", 130)
+    finally:
+        if bar is not None:
+            bar.close()
+    click.echo(f"{summary.computed} computed ({summary.failed} failed), {summary.skipped} "
+               f"already stored; {summary.designs} designs in {out}")
+
+
+def _open(store: Path):
+    from ..sweep import StoreError, open_store
+
+    try:
+        return open_store(store)
+    except StoreError as exc:
+        _fail(str(exc))
+
+
+@main.command("table")
+@click.argument("store", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--format", "fmt", type=click.Choice(["csv", "parquet"]), default="csv",
+              show_default=True)
+@click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="file to write [default: standard output, csv only]")
+def table_command(store: Path, fmt: str, out: Path | None) -> None:
+    """Write the rows of STORE, one per design, sorted by design id."""
+    import csv
+
+    with _open(store) as db:
+        records = db.records()
+        if fmt == "parquet":
+            if out is None:
+                _fail("--format parquet needs --out FILE")
+            try:
+                frame = db.to_pandas()
+                frame.to_parquet(out, index=False)
+            except ImportError as exc:
+                _fail(f"--format parquet needs pandas and pyarrow ({exc}); "
+                      "pip install pyarrow, or use --format csv")
+            click.echo(f"{len(records)} designs written to {out}", err=True)
+            return
+    columns: dict[str, None] = {}
+    for record in records:
+        columns.update(dict.fromkeys(record))
+    handle = open(out, "w", newline="", encoding="utf-8") if out else sys.stdout  # noqa: SIM115
+    try:
+        writer = csv.DictWriter(handle, fieldnames=list(columns), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(records)
+    finally:
+        if out:
+            handle.close()
+            click.echo(f"{len(records)} designs written to {out}", err=True)
+
+
+@main.command("map")
+@click.argument("store", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--x", "x", required=True, help="parameter on the horizontal axis, e.g. t_star")
+@click.option("--y", "y", required=True, help="parameter on the vertical axis, e.g. d_star")
+@click.option("--facet", default=None, help="one panel per value of this parameter")
+@click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="the figure (PNG)")
+def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> None:
+    """Draw the mode II stability map of STORE over two of its parameters."""
+    from .maps import stability_map
+
+    with _open(store) as db:
+        records = [{**e.row.get("params", {}), **e.row} for e in db.entries()]
+    if not records:
+        _fail(f"{store}: the store holds no design yet")
+    try:
+        stability_map(records, x, y, out, facet=facet, title=store.name)
+    except KeyError as exc:
+        _fail(str(exc.args[0]))
+    counts: dict[str, int] = {}
+    from .maps import _class
+
+    for r in records:
+        counts[_class(r)] = counts.get(_class(r), 0) + 1
+    click.echo(f"{len(records)} designs ({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))})"
+               f"; map: {out}")
+
+
+@main.command("show")
+@click.argument("store", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("design_id")
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="directory for the figures and design.json")
+def show_command(store: Path, design_id: str, out: Path) -> None:
+    """Replot one design of STORE (by id, or a unique prefix) without recomputing it."""
+    from .io import write_json
+    from .maps import show_design
+
+    with _open(store) as db:
+        try:
+            entry = db.entry(design_id)
+        except KeyError as exc:
+            _fail(str(exc.args[0]))
+        curves = db.curves(entry.id)
+    written = show_design(entry, curves, out)
+    write_json(out / "design.json", {"id": entry.id, "row": entry.row, "design": entry.design,
+                                     "study": entry.study})
+    click.echo(f"{entry.id}: {entry.row['status']}"
+               + (f", mode II {entry.row['ii_verdict']}" if "ii_verdict" in entry.row else "")
+               + f"; {len(written) + 1} files in {out}")
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

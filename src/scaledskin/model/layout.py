@@ -13,7 +13,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from ..design import Design
 
-__all__ = ["BondedRegion", "ScalePlacement", "check_layout", "free_segments", "placements"]
+__all__ = ["BondedRegion", "ScalePlacement", "check_layout", "coverage", "free_segments",
+           "placements"]
 
 #: shortest free membrane segment the mesh resolves, as a fraction of ``L_m``
 MIN_FREE_FRACTION = 1e-4
@@ -70,6 +71,13 @@ def bonded_regions(scales: tuple[ScalePlacement, ...]) -> tuple[BondedRegion, ..
         else:
             regions.append([scale.x0, scale.x1, [i]])
     return tuple(BondedRegion(a, b, tuple(idx)) for a, b, idx in regions)
+
+
+def coverage(design: Design) -> float:
+    """Fraction of the membrane's length under a scale on either face (0 bare, 1 covered):
+    the bonded regions' total length over ``L_m``."""
+    regions = bonded_regions(placements(design))
+    return sum(r.x1 - r.x0 for r in regions) / design.membrane.length
 
 
 def free_segments(length: float,

@@ -107,22 +107,15 @@ def _describe(result: LandscapeResult) -> str:
 
 
 def _ii_stability(result: LandscapeResult) -> float | None:
-    """Smallest energy barrier around a stable mode II near delta_T* = 0; negative (minus
-    the depth below its neighbours) or None when II is unstable or absent."""
-    mode = _mode(result, "II")
-    if mode is None or result.jammed:
-        return None
-    return min(mode.barriers.values()) if mode.stable and mode.barriers else -1.0
+    """Smallest energy barrier around a stable mode II near delta_T* = 0; -1 when II is
+    unstable, None when absent or jammed (:attr:`LandscapeResult.mode_ii_barrier`)."""
+    return result.mode_ii_barrier
 
 
 def _ii_verdict(result: LandscapeResult) -> str:
     """``jammed``, ``no II``, ``unstable`` or ``stable (barrier B)``."""
-    if result.jammed:
-        return "jammed"
-    barrier = _ii_stability(result)
-    if barrier is None:
-        return "no II"
-    return f"stable (barrier {barrier:.2f} U0)" if barrier > 0 else "unstable"
+    verdict = result.mode_ii_verdict
+    return f"stable (barrier {result.mode_ii_barrier:.2f} U0)" if verdict == "stable" else verdict
 
 
 def fig2b() -> Figure:

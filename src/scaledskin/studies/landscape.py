@@ -33,7 +33,7 @@ from ..solve.newton import SolverSettings, newton
 from ..solve.path import follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyFailed
-from .compression import compress, compression_problem
+from .compression import CompressionResult, compress, compression_problem
 from .observables import classify_mode
 
 __all__ = ["LandscapeResult", "Mode", "landscape"]
@@ -105,6 +105,34 @@ class LandscapeResult:
     U0: float
     settings: SolverSettings = SolverSettings()
     version: str = __version__
+    #: the compression to ``delta_L*`` the probe started from (its own, coarse, steps)
+    start: CompressionResult | None = field(default=None, repr=False)
+
+    @property
+    def mode_ii(self) -> Mode | None:
+        """The mode II nearest ``delta_T* = 0``, if any."""
+        candidates = [m for m in self.modes if m.kind == "II"]
+        return min(candidates, key=lambda m: abs(m.delta_T_star)) if candidates else None
+
+    @property
+    def mode_ii_barrier(self) -> float | None:
+        """Mode II's stability margin in energy, ``U0`` units: the smaller barrier to its
+        neighbouring modes when it is stable, -1 when it is unstable (or has no
+        neighbour), None when the landscape jammed or has no mode II."""
+        mode = self.mode_ii
+        if mode is None or self.jammed:
+            return None
+        return min(mode.barriers.values()) if mode.stable and mode.barriers else -1.0
+
+    @property
+    def mode_ii_verdict(self) -> str:
+        """``jammed``, ``no II``, ``stable`` (a positive barrier) or ``unstable``."""
+        if self.jammed:
+            return "jammed"
+        barrier = self.mode_ii_barrier
+        if barrier is None:
+            return "no II"
+        return "stable" if barrier > 0 else "unstable"
 
 
 def _bare(design: Design) -> Design:
@@ -269,7 +297,7 @@ def _unprobed(design, start, settings, star) -> LandscapeResult:
         branch=np.zeros(0, dtype=int), states=(), contacts=(), modes=(), bifurcations=(),
         jammed=False, status=start.status,
         message=f"start compression to delta_L* = {star:g}: {start.message}",
-        U0=float("nan"), settings=settings)
+        U0=float("nan"), settings=settings, start=start)
 
 
 def _status(across, outward, past_mirror: bool) -> Status:
@@ -319,5 +347,5 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
         branch=branch[order], states=states,
         contacts=tuple(points[i].evaluation.contacts for i in order), modes=tuple(modes),
         bifurcations=bifurcations, jammed=jammed, status=status, message=message, U0=u0,
-        settings=settings,
+        settings=settings, start=start,
     )

@@ -1,0 +1,167 @@
+"""Figures of a sweep store: the stability map, and one stored design replotted.
+
+Part of the face: the CLI calls it. Nothing is recomputed; everything comes from the store.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import plot
+from .plot import plt
+
+__all__ = ["StoredLandscape", "show_design", "stability_map"]
+
+#: map classes: label, marker, colour (stable II is coloured by its barrier instead)
+_CLASSES = {
+    "unstable": ("II unstable", "o", "0.55"),
+    "no II": ("no mode II", "s", "0.8"),
+    "jammed": ("jammed", "X", "C3"),
+    "failed": ("failed / invalid", "x", "k"),
+}
+
+
+def _class(record: dict) -> str:
+    status = record.get("status")
+    if status not in ("converged", "jammed"):
+        return "failed"
+    if record.get("kind") != "landscape":
+        return "jammed" if status == "jammed" else "no II"
+    return record.get("ii_verdict") or "failed"
+
+
+def _order(value):
+    """Numbers in numeric order, then everything else by its text."""
+    return (0, value, "") if isinstance(value, int | float) else (1, 0, str(value))
+
+
+def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | None = None,
+                  title: str | None = None) -> Path:
+    """Scatter of the designs over two parameters, one panel per value of ``facet``:
+    mode II stable (coloured by its energy barrier, ``U0`` units), unstable, no mode II,
+    jammed, failed.
+
+    Raises
+    ------
+    KeyError
+        A named parameter is in no record.
+    """
+    for name in (x, y) + ((facet,) if facet else ()):
+        if not any(name in r for r in records):
+            known = sorted({k for r in records for k in r.get("params", {})})
+            raise KeyError(f"no design has the parameter `{name}`; the store varies "
+                           f"{', '.join(known) or 'nothing'}")
+    facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
+    fig, axes = plt.subplots(1, len(facets), figsize=(4.2 * len(facets) + 1.2, 4.0),
+                             squeeze=False, sharey=True)
+    barriers = [r["ii_barrier"] for r in records if _class(r) == "stable"
+                and r.get("ii_barrier") is not None]
+    vmax = max(barriers) if barriers else 1.0
+    scatter = None
+    for ax, value in zip(axes[0], facets, strict=True):
+        chosen = [r for r in records if facet is None or r.get(facet) == value]
+        for cls, (label, marker, color) in _CLASSES.items():
+            pts = [(r[x], r[y]) for r in chosen if _class(r) == cls and x in r and y in r]
+            if pts:
+                ax.scatter(*zip(*pts, strict=True), marker=marker, c=color, s=36, label=label,
+                           linewidths=1.2)
+        stable = [r for r in chosen if _class(r) == "stable"]
+        if stable:
+            scatter = ax.scatter([r[x] for r in stable], [r[y] for r in stable], marker="o",
+                                 c=[r.get("ii_barrier") or 0.0 for r in stable], cmap="viridis",
+                                 vmin=0.0, vmax=vmax, s=60, edgecolors="k", linewidths=0.5,
+                                 label="II stable")
+        ax.set_xlabel(x)
+        ax.set_title(f"{facet} = {value}" if facet else (title or "mode II stability"),
+                     fontsize=10)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel(y)
+    handles, labels = [], []
+    for ax in axes[0]:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    axes[0][-1].legend(handles, labels, fontsize=7, loc="best")
+    if scatter is not None:
+        fig.colorbar(scatter, ax=list(axes[0]), label="mode II barrier (U0)", shrink=0.9)
+    if facet and title:
+        fig.suptitle(title, fontsize=10)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+@dataclass(frozen=True)
+class _StoredMode:
+    kind: str | None
+    delta_T_star: float
+    U_star: float
+    stable: bool
+
+
+@dataclass(frozen=True)
+class StoredLandscape:
+    """A landscape read back from a store, shaped as the plots expect a result."""
+
+    name: str
+    delta_T_star: np.ndarray
+    F_T_star: np.ndarray
+    U_star: np.ndarray
+    modes: tuple
+    jammed: bool
+
+    @classmethod
+    def of(cls, name: str, row: dict, curves: dict) -> StoredLandscape:
+        modes = tuple(_StoredMode(m["kind"], m["delta_T_star"], m["U_star"], m["stable"])
+                      for m in row.get("modes", []))
+        return cls(name, curves["delta_T_star"], curves["F_T_star"], curves["U_star"], modes,
+                   bool(row.get("jammed")))
+
+
+def show_design(entry, curves: dict, out: Path) -> list[Path]:
+    """Replot one stored design into ``out``: ``landscape.png`` and ``shapes.png`` (a
+    landscape) or ``compression.png`` and ``shapes.png`` (a compression); none for a design
+    without curves. Returns the files written."""
+    from ..design import design_from_dict
+    from ..model.assembly import build_model
+
+    out.mkdir(parents=True, exist_ok=True)
+    row = entry.row
+    name = (entry.design or {}).get("name") or entry.id
+    written = []
+    if not curves:
+        return written
+    model = build_model(design_from_dict(entry.design))
+    if row["kind"] == "landscape":
+        result = StoredLandscape.of(name, row, curves)
+        written.append(plot.landscape_curves([result], out / "landscape.png", labels=[name]))
+        labels = [f"{m.kind} at {m.delta_T_star:+.3f} ({'stable' if m.stable else 'unstable'})"
+                  for m in result.modes]
+        states = curves["mode_states"]
+        title = "modes along the probe"
+    else:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(curves["end_shortening_star"], curves["force_star"], "-", lw=1.5)
+        ax.set_xlabel(r"$\delta_L^* = \delta_L / L_m$")
+        ax.set_ylabel(r"$F_L^* = F_L L_m^2 / EI$")
+        ax.set_title(name, fontsize=9)
+        ax.grid(alpha=0.3)
+        written.append(plot._save(fig, out / "compression.png"))
+        states = curves["shape_states"]
+        labels = [rf"$\delta_L^*$ = {curves['end_shortening_star'][i]:.3g}"
+                  for i in curves["shape_index"]]
+        title = "deformed shapes"
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(states))))
+    for color, q, label in zip(colors, states, labels, strict=True):
+        plot.draw_state(ax, model, q, color=color, label=label)
+    ax.set_aspect("equal")
+    if len(states):
+        ax.legend(fontsize=7, loc="best")
+    ax.set_title(title)
+    written.append(plot._save(fig, out / "shapes.png"))
+    return written

@@ -1,0 +1,347 @@
+"""A sweep file: a base design, the parameters to vary, and the study to run on each.
+
+::
+
+    [base]                      # a design, as in a design file (or: base = "design.toml")
+    membrane = { length = 1.0, thickness = 0.028, width = 0.2, modulus = 1.0 }
+    scales = [{ face = "both", count = 3, thickness = 0.04, gap = 0.05, contact_modulus = 666.7 }]
+    [vary]                      # the grid is the product of these
+    t_star = [0.02, 0.04, 0.06]
+    d_star = { from = 0.03, to = 0.08, num = 6 }      # linear; log = true for geometric
+    count = [3, 5]
+    [vary.zip]                  # optional: lists of equal length varied together (one axis)
+    thickness = [0.02, 0.04]
+    contact_modulus = [100.0, 600.0]
+    [study]
+    kind = "landscape"          # or "compress" with to_star = ..., steps = ...
+    end_shortening_star = 0.1
+
+A parameter is one of :data:`PARAMETERS` (the normalised ``t_star = t / L_m`` and ``d_star =
+d / L_m`` among them) or a dotted key of the design (``membrane.thickness``,
+``imperfection.curvature_star``, ``scales.thickness`` for every scale group). Everything is
+checked before anything runs: unknown keys, empty ranges, a base design that cannot be
+built. A grid point whose design cannot be built (a gap that leaves no room for the
+scales, say) is not an error of the file: it becomes a :class:`Point` with its ``error``,
+recorded as ``invalid``.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import itertools
+import json
+import math
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from ..design import Design, DesignError, design_from_dict, load_design
+
+__all__ = ["PARAMETERS", "Point", "StudySpec", "SweepError", "SweepSpec", "design_id",
+           "load_sweep", "sweep_from_dict"]
+
+
+class SweepError(ValueError):
+    """A sweep file that cannot run; the message names the key and the fix."""
+
+
+def _every_group(key: str, scale: Callable[[dict], float] | None = None):
+    """Set ``key`` of every scale group, the value times ``scale(design)`` (a length)."""
+
+    def apply(design: dict, value) -> None:
+        groups = design.get("scales") or []
+        if not groups:
+            raise SweepError(f"varies the scales' `{key}`, but the base design has no scales")
+        factor = scale(design) if scale else 1.0
+        for group in groups:
+            group[key] = value * factor if scale else value
+
+    return apply
+
+
+def _membrane_length(design: dict) -> float:
+    return float(design["membrane"]["length"])
+
+
+def _set(path: tuple[str, ...]):
+    def apply(design: dict, value) -> None:
+        node = design
+        for part in path[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise SweepError(f"`{'.'.join(path)}`: `{part}` is not a table of the design")
+        node[path[-1]] = value
+
+    return apply
+
+
+#: the named parameters: how each changes the design (a plain mapping, as read from TOML)
+PARAMETERS: dict[str, Callable[[dict, Any], None]] = {
+    "t_star": _every_group("thickness", _membrane_length),
+    "d_star": _every_group("gap", _membrane_length),
+    "count": _every_group("count"),
+    "face": _every_group("face"),
+    "thickness": _every_group("thickness"),
+    "gap": _every_group("gap"),
+    "contact_modulus": _every_group("contact_modulus"),
+    "curvature_star": _set(("imperfection", "curvature_star")),
+    "membrane_thickness": _set(("membrane", "thickness")),
+    "membrane_modulus": _set(("membrane", "modulus")),
+}
+
+_DESIGN_TABLES = ("membrane", "imperfection", "mesh", "contact", "bond", "scales")
+
+
+def _applier(name: str) -> Callable[[dict, Any], None]:
+    if name in PARAMETERS:
+        return PARAMETERS[name]
+    parts = tuple(name.split("."))
+    if len(parts) == 2 and parts[0] in _DESIGN_TABLES:
+        if parts[0] == "scales":
+            return _every_group(parts[1])
+        return _set(parts)
+    known = ", ".join(PARAMETERS)
+    raise SweepError(f"unknown parameter `{name}` in [vary]; use one of {known}, or a dotted "
+                     f"design key such as `membrane.thickness` or `scales.thickness`")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class _Range(_Strict):
+    start: float = Field(alias="from")
+    stop: float = Field(alias="to")
+    num: Annotated[int, Field(ge=1, le=100_000)] | None = None
+    log: bool = False
+
+
+def _values(name: str, raw: Any) -> list:
+    """The list of values of one parameter from a list or a ``{from, to, num}`` table."""
+    if isinstance(raw, list):
+        if not raw:
+            raise SweepError(f"[vary] `{name}` is an empty list; give at least one value")
+        for value in raw:
+            if isinstance(value, float) and not math.isfinite(value):
+                raise SweepError(f"[vary] `{name}` = {value!r}: give finite numbers")
+            if isinstance(value, list | dict):
+                raise SweepError(f"[vary] `{name}`: a list of plain values, not {value!r}")
+        return list(raw)
+    if isinstance(raw, dict):
+        try:
+            spec = _Range.model_validate(raw)
+        except ValidationError as exc:
+            problems = "; ".join(f"`{'.'.join(map(str, e['loc'])) or name}`: {e['msg']}"
+                                 for e in exc.errors())
+            raise SweepError(f"[vary] `{name}`: a range is {{from = .., to = .., num = ..}} "
+                             f"(log = true for geometric); {problems}") from None
+        if not (math.isfinite(spec.start) and math.isfinite(spec.stop)):
+            raise SweepError(f"[vary] `{name}`: `from` and `to` must be finite")
+        if spec.num is None:  # whole numbers, step one
+            if spec.start != int(spec.start) or spec.stop != int(spec.stop) or spec.log:
+                raise SweepError(f"[vary] `{name}`: give `num` (a range without it counts "
+                                 "whole numbers from `from` to `to`)")
+            if spec.stop < spec.start:
+                raise SweepError(f"[vary] `{name}`: `to` = {spec.stop:g} lies below `from` = "
+                                 f"{spec.start:g}; the range is empty")
+            return list(range(int(spec.start), int(spec.stop) + 1))
+        if spec.log:
+            if spec.start <= 0 or spec.stop <= 0:
+                raise SweepError(f"[vary] `{name}`: a log range needs positive `from` and `to`")
+            values = np.geomspace(spec.start, spec.stop, spec.num)
+        else:
+            values = np.linspace(spec.start, spec.stop, spec.num)
+        return [float(v) for v in values]
+    raise SweepError(f"[vary] `{name}` = {raw!r}: give a list of values or a range "
+                     "{from = .., to = .., num = ..}")
+
+
+class StudySpec(_Strict):
+    """The study run on every design of a sweep, with its settings.
+
+    ``landscape``: ``end_shortening_star`` (``delta_L / L_m`` held), ``steps`` (probe steps),
+    ``reach``. ``compress``: ``to_star`` (final ``delta_L / L_m``), ``steps``."""
+
+    kind: Literal["landscape", "compress"]
+    end_shortening_star: Annotated[float, Field(gt=0, lt=0.5)] | None = None
+    to_star: Annotated[float, Field(gt=0, lt=0.9)] | None = None
+    steps: Annotated[int, Field(ge=1, le=100_000)] | None = None
+    reach: Annotated[float, Field(gt=1.0, le=3.0)] | None = None
+
+    def resolved(self) -> StudySpec:
+        """The same study with every default written out (what the design id hashes)."""
+        if self.kind == "landscape":
+            if self.to_star is not None:
+                raise SweepError("[study] `to_star` belongs to kind = \"compress\"; a landscape "
+                                 "holds `end_shortening_star`")
+            return StudySpec(kind="landscape", end_shortening_star=self.end_shortening_star or 0.1,
+                             steps=self.steps or 120, reach=self.reach or 1.4)
+        if self.end_shortening_star is not None or self.reach is not None:
+            raise SweepError("[study] kind = \"compress\" takes `to_star` and `steps` only")
+        if self.to_star is None:
+            raise SweepError("[study] kind = \"compress\" needs `to_star` (final delta_L / L_m)")
+        return StudySpec(kind="compress", to_star=self.to_star, steps=self.steps or 100)
+
+    def to_dict(self) -> dict:
+        return self.model_dump(exclude_none=True)
+
+
+def design_id(design: Design, study: StudySpec) -> str:
+    """Content hash of everything a design's result depends on: the complete design (its
+    name aside, a label) and the study with its settings. 16 hex digits of SHA-256 over
+    canonical JSON; the software version is recorded beside the result, not hashed."""
+    content = {"design": {k: v for k, v in design.to_dict().items() if k != "name"},
+               "study": study.to_dict()}
+    text = json.dumps(content, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class Point:
+    """One design of the grid: its parameter values, its design (or why it cannot be
+    built) and its id."""
+
+    params: dict
+    design: Design | None
+    error: str | None
+    id: str
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep: base design (a plain mapping), axes, study."""
+
+    base: dict
+    axes: tuple[tuple[tuple[str, ...], tuple[tuple, ...]], ...]
+    study: StudySpec
+    name: str = "sweep"
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        return tuple(name for names, _ in self.axes for name in names)
+
+    def __len__(self) -> int:
+        return math.prod(len(values) for _, values in self.axes)
+
+    def points(self) -> list[Point]:
+        """Every design of the grid, in order (the last axis varies fastest)."""
+        points = []
+        for combo in itertools.product(*(values for _, values in self.axes)):
+            params = {}
+            for (names, _), values in zip(self.axes, combo, strict=True):
+                params.update(zip(names, values, strict=True))
+            points.append(self.point(params))
+        return points
+
+    def point(self, params: dict) -> Point:
+        """The design at ``params`` (parameter name to value)."""
+        data = copy.deepcopy(self.base)
+        label = ", ".join(f"{k}={_label(v)}" for k, v in params.items())
+        data["name"] = f"{self.name}: {label}" if label else self.name
+        for name, value in params.items():
+            _applier(name)(data, value)
+        try:
+            design = design_from_dict(data, source=label or "design")
+        except DesignError as exc:
+            text = json.dumps({"params": params, "base": self.base}, sort_keys=True, default=str)
+            return Point(dict(params), None, str(exc), "invalid-" + hashlib.sha256(
+                text.encode()).hexdigest()[:8])
+        return Point(dict(params), design, None, design_id(design, self.study))
+
+
+def _label(value) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def sweep_from_dict(data: dict, source: str = "sweep", root: Path | None = None) -> SweepSpec:
+    """Validate a sweep mapping (as read from TOML); ``root``: folder of relative paths."""
+    data = dict(data)
+    unknown = set(data) - {"base", "vary", "study", "name"}
+    if unknown:
+        raise SweepError(f"{source}: unknown key(s) {sorted(unknown)}; a sweep file has "
+                         "[base] (or base = \"design.toml\"), [vary], [study] and `name`")
+    for key in ("base", "vary", "study"):
+        if key not in data:
+            raise SweepError(f"{source}: [{key}] is missing; add it")
+    base = data["base"]
+    if isinstance(base, str):
+        path = Path(base) if root is None or Path(base).is_absolute() else root / base
+        try:
+            base = load_design(path).to_dict()
+        except DesignError as exc:
+            raise SweepError(f"{source}: the base design: {exc}") from None
+    elif isinstance(base, dict):
+        try:
+            base = design_from_dict(base, source=f"{source} [base]").to_dict()
+        except DesignError as exc:
+            raise SweepError(str(exc)) from None
+    else:
+        raise SweepError(f"{source}: `base` is a table (a design) or a design file's path")
+    vary = data["vary"]
+    if not isinstance(vary, dict) or not vary:
+        raise SweepError(f"{source}: [vary] must name at least one parameter")
+    axes = []
+    zips = vary.get("zip", [])
+    for key, raw in vary.items():
+        if key == "zip":
+            continue
+        _applier(key)
+        axes.append(((key,), tuple((v,) for v in _values(key, raw))))
+    for group in zips if isinstance(zips, list) else [zips]:
+        if not isinstance(group, dict) or not group:
+            raise SweepError(f"{source}: [vary.zip] is a table of equal-length lists")
+        names = tuple(group)
+        columns = [_values(name, group[name]) for name in names]
+        for name in names:
+            _applier(name)
+        if len({len(c) for c in columns}) != 1:
+            sizes = ", ".join(f"{n}: {len(c)}" for n, c in zip(names, columns, strict=True))
+            raise SweepError(f"{source}: [vary.zip] lists differ in length ({sizes})")
+        axes.append((names, tuple(zip(*columns, strict=True))))
+    seen = [n for names, _ in axes for n in names]
+    if len(seen) != len(set(seen)):
+        raise SweepError(f"{source}: a parameter is varied twice ({seen})")
+    if not isinstance(data["study"], dict):
+        raise SweepError(f"{source}: [study] must be a table")
+    try:
+        study = StudySpec.model_validate(data["study"]).resolved()
+    except ValidationError as exc:
+        problems = "; ".join(f"`{'.'.join(map(str, e['loc']))}`: {e['msg']}"
+                             for e in exc.errors())
+        raise SweepError(f"{source}: [study] {problems}") from None
+    name = data.get("name", Path(source).stem if source != "sweep" else "sweep")
+    if not isinstance(name, str):
+        raise SweepError(f"{source}: `name` must be a string")
+    spec = SweepSpec(base=base, axes=tuple(axes), study=study, name=name)
+    # a parameter that cannot touch the base (t_star without scales) fails here, not later
+    first = {names[0]: values[0][0] for names, values in spec.axes}
+    for key, value in first.items():
+        _applier(key)(copy.deepcopy(base), value)
+    return spec
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    """Read and validate a TOML sweep file.
+
+    Raises
+    ------
+    SweepError
+        The file cannot be read, is not TOML, or describes a sweep that cannot run.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SweepError(f"{path}: cannot read the sweep file ({exc})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepError(f"{path}: not valid TOML ({exc})") from None
+    data.setdefault("name", path.stem)
+    return sweep_from_dict(data, source=str(path), root=path.parent)

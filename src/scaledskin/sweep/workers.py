@@ -1,0 +1,174 @@
+"""Where the designs are computed: this process, local worker processes, or a Dask cluster.
+
+Each backend takes :class:`~.record.Task` objects and yields :class:`~.record.Record`
+objects as they finish, in any order; the caller commits them. All three run the same
+pure function (:func:`.record.compute`), so they give the same rows.
+
+- :class:`InProcess` (``workers = 0``): one after the other, here; for debugging.
+- :class:`LocalPool`: ``spawn``-ed worker processes (no inherited file handles or locks; the
+  compiled kernels load from numba's disk cache). A worker exits on its own when the sweep's
+  process dies (SIGKILL included), so no orphan keeps computing. A worker that dies (out of
+  memory, a crash) breaks the pool: the designs in flight are resubmitted to a fresh pool,
+  and one that breaks it twice is recorded as ``crashed``.
+- :class:`DaskCluster`: a running ``dask.distributed`` scheduler (``tcp://HOST:PORT``); its
+  workers need scaledskin installed. A design whose worker dies repeatedly
+  (``KilledWorker``) is recorded as ``crashed``.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import threading
+import time
+from collections.abc import Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+
+from .._version import __version__
+from .record import CRASHED, Record, Task, compute
+
+__all__ = ["DaskCluster", "InProcess", "LocalPool", "default_workers", "make_backend"]
+
+
+def default_workers() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def _crashed(task: Task, why: str) -> Record:
+    row = {"id": task.id, "params": task.params, "kind": task.study["kind"],
+           "version": __version__, "status": CRASHED, "message": why, "wall_seconds": None}
+    return Record(task.id, row, b"")
+
+
+class InProcess:
+    """Compute in this process, one design after the other."""
+
+    running = 0
+
+    def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
+        for task in tasks:
+            self.running = 1
+            yield compute(task)
+            self.running = 0
+
+    def close(self) -> None:
+        pass
+
+
+def _watch_parent(parent: int) -> None:
+    """In a worker: exit as soon as the process that started the pool is gone."""
+
+    def watch():
+        while True:
+            if os.getppid() != parent:
+                os._exit(3)
+            time.sleep(0.5)
+
+    threading.Thread(target=watch, daemon=True, name="scaledskin-parent-watch").start()
+
+
+class LocalPool:
+    """``workers`` spawned processes; at most ``2 * workers`` designs in flight."""
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self.running = 0
+        self._pool = self._new_pool()
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(max_workers=self.workers,
+                                   mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_watch_parent, initargs=(os.getpid(),))
+
+    def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
+        pending = list(tasks)[::-1]  # pop() from the end keeps the grid's order
+        in_flight: dict = {}
+        breaks: dict[str, int] = {}
+        window = 2 * self.workers
+        while pending or in_flight:
+            while pending and len(in_flight) < window:
+                task = pending.pop()
+                in_flight[self._pool.submit(compute, task)] = task
+            self.running = min(len(in_flight), self.workers)
+            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+            broken = False
+            for future in done:
+                task = in_flight.pop(future)
+                try:
+                    yield future.result()
+                except BrokenProcessPool:
+                    broken = True
+                    breaks[task.id] = breaks.get(task.id, 0) + 1
+                    if breaks[task.id] >= 2:
+                        yield _crashed(task, "the worker process died twice on this design "
+                                             "(out of memory, or a crash)")
+                    else:
+                        pending.append(task)
+            if broken:
+                for future, task in in_flight.items():  # all of them died with the pool
+                    future.cancel()
+                    pending.append(task)
+                in_flight.clear()
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = self._new_pool()
+        self.running = 0
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=False, cancel_futures=True)
+
+
+class DaskCluster:
+    """The designs on a running ``dask.distributed`` cluster at ``address``."""
+
+    def __init__(self, address: str):
+        try:
+            from distributed import Client
+        except ImportError:
+            raise RuntimeError("--scheduler needs dask.distributed: "
+                               "pip install 'scaledskin[sweep]'") from None
+        self.running = 0
+        try:
+            self._client = Client(address, timeout=30, set_as_default=False)
+        except OSError as exc:
+            raise RuntimeError(f"cannot reach the Dask scheduler at {address} ({exc})") from None
+
+    @property
+    def cores(self) -> int:
+        return sum(w.get("nthreads", 1) for w in
+                   self._client.scheduler_info()["workers"].values()) or 1
+
+    def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
+        from distributed import as_completed
+
+        tasks = list(tasks)
+        futures = {self._client.submit(compute, task, key=f"scaledskin-{task.id}", pure=False,
+                                       retries=1): task for task in tasks}
+        remaining = len(futures)
+        for future in as_completed(futures):
+            remaining -= 1
+            self.running = min(remaining, self.cores)
+            task = futures[future]
+            try:
+                yield future.result()
+            except Exception as exc:  # noqa: BLE001 - KilledWorker and the like
+                yield _crashed(task, f"the Dask worker failed on this design: {exc!r}")
+            future.release()
+        self.running = 0
+
+    def close(self) -> None:
+        self._client.close()
+
+
+def make_backend(workers: int | None, scheduler: str | None):
+    """The backend for ``--workers`` / ``--scheduler``."""
+    if scheduler:
+        return DaskCluster(scheduler)
+    workers = default_workers() if workers is None else workers
+    if workers < 0:
+        raise ValueError(f"workers = {workers}: give 0 (this process) or more")
+    return InProcess() if workers == 0 else LocalPool(workers)
