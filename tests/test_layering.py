@@ -27,7 +27,9 @@ ROOT_NAME = "scaledskin"
 FORBIDDEN = {
     "model": ("solve", "studies", "paper", "face"),
     "solve": ("model", "studies", "paper", "face"),
-    "studies": ("paper", "face"),
+    "studies": ("paper", "face", "sweep"),
+    "sweep": ("paper", "face"),
+    "paper": ("face", "sweep"),
 }
 
 

@@ -9,6 +9,7 @@ findings, reported in ``report.md``.
 from __future__ import annotations
 
 import sys
+from collections import Counter
 from pathlib import Path
 
 import click
@@ -162,7 +163,7 @@ def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: s
     Each design is committed as it finishes; a sweep stopped at any moment and started
     again with the same command computes only what is missing. Exits 0 when every design
     has its row (failed designs included: their status is in the table)."""
-    from ..sweep import SweepError, StoreError, load_sweep
+    from ..sweep import StoreError, SweepError, load_sweep
     from ..sweep.run import sweep
 
     try:
@@ -250,7 +251,7 @@ def table_command(store: Path, fmt: str, out: Path | None) -> None:
               help="the figure (PNG)")
 def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> None:
     """Draw the mode II stability map of STORE over two of its parameters."""
-    from .maps import stability_map
+    from .maps import map_class, stability_map
 
     with _open(store) as db:
         records = [{**e.row.get("params", {}), **e.row} for e in db.entries()]
@@ -260,13 +261,9 @@ def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> No
         stability_map(records, x, y, out, facet=facet, title=store.name)
     except KeyError as exc:
         _fail(str(exc.args[0]))
-    counts: dict[str, int] = {}
-    from .maps import _class
-
-    for r in records:
-        counts[_class(r)] = counts.get(_class(r), 0) + 1
-    click.echo(f"{len(records)} designs ({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))})"
-               f"; map: {out}")
+    counts = Counter(map_class(r) for r in records)
+    shown = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+    click.echo(f"{len(records)} designs ({shown}); map: {out}")
 
 
 @main.command("show")
@@ -291,6 +288,65 @@ def show_command(store: Path, design_id: str, out: Path) -> None:
     click.echo(f"{entry.id}: {entry.row['status']}"
                + (f", mode II {entry.row['ii_verdict']}" if "ii_verdict" in entry.row else "")
                + f"; {len(written) + 1} files in {out}")
+
+
+@main.command("optimize")
+@click.argument("search_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="the store file (shared with sweeps; resumed if it exists)")
+@click.option("--report", "report", type=click.Path(file_okay=False, path_type=Path),
+              default=None, help="folder for the best design's figures [default: OUT-best]")
+@click.option("--workers", type=click.IntRange(min=0), default=None,
+              help="local worker processes [default: every core; 0: in this process]")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="a running dask.distributed scheduler, e.g. tcp://host:8786")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def optimize_command(search_file: Path, out: Path, report: Path | None, workers: int | None,
+                     scheduler: str | None, quiet: bool) -> None:
+    """Search the space of SEARCH_FILE (TOML) for the largest mode II stability margin."""
+    from ..sweep import StoreError, SweepError
+    from ..sweep.search import load_search, search
+    from .io import write_json
+    from .maps import show_design
+
+    try:
+        spec = load_search(search_file)
+    except SweepError as exc:
+        _fail(str(exc))
+    report = report or out.with_name(out.stem + "-best")
+    with tqdm(total=spec.optimizer.trials, desc="search", unit="trial", disable=quiet) as bar:
+        def tick(done, total, best):
+            bar.set_postfix_str(f"best margin {best:.3g}", refresh=False)
+            bar.update(done - bar.n)
+
+        try:
+            result = search(spec, out, workers=workers, scheduler=scheduler, progress=tick)
+        except (StoreError, RuntimeError) as exc:
+            _fail(str(exc))
+        except KeyboardInterrupt:
+            _fail(f"interrupted; every finished design is in {out}: run the same command "
+                  "again to go on", 130)
+    if result.best is None:
+        _fail("the search evaluated no design", 1)
+    value, best_id, params, row = result.best
+    with _open(out) as db:
+        entry = db.entry(best_id)
+        show_design(entry, db.curves(best_id), report)
+    write_json(report / "search.json", {
+        "search": str(search_file), "store": str(out), "computed": result.computed,
+        "reused": result.reused,
+        "ranked": [{"margin": v, "id": i, "params": p, "coverage": r.get("coverage"),
+                    "ii_verdict": r.get("ii_verdict")} for v, i, p, r in result.ranked[:20]]})
+    click.echo(f"{result.computed} designs computed, {result.reused} reused from {out}; best:")
+    for v, i, p, r in result.ranked[:5]:
+        shown = ", ".join(f"{k}={_short(x)}" for k, x in p.items())
+        click.echo(f"  {i}  margin {v:+.4g}  ({r.get('ii_verdict')}, coverage "
+                   f"{r.get('coverage', float('nan')):.3f})  {shown}")
+    click.echo(f"figures of the best design in {report}")
+
+
+def _short(value) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
 if __name__ == "__main__":  # pragma: no cover

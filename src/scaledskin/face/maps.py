@@ -13,7 +13,7 @@ import numpy as np
 from . import plot
 from .plot import plt
 
-__all__ = ["StoredLandscape", "show_design", "stability_map"]
+__all__ = ["StoredLandscape", "map_class", "show_design", "stability_map"]
 
 #: map classes: label, marker, colour (stable II is coloured by its barrier instead)
 _CLASSES = {
@@ -24,7 +24,9 @@ _CLASSES = {
 }
 
 
-def _class(record: dict) -> str:
+def map_class(record: dict) -> str:
+    """The map's class of a design: ``stable``, ``unstable``, ``no II``, ``jammed`` or
+    ``failed``."""
     status = record.get("status")
     if status not in ("converged", "jammed"):
         return "failed"
@@ -57,18 +59,18 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
     facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
     fig, axes = plt.subplots(1, len(facets), figsize=(4.2 * len(facets) + 1.2, 4.0),
                              squeeze=False, sharey=True)
-    barriers = [r["ii_barrier"] for r in records if _class(r) == "stable"
+    barriers = [r["ii_barrier"] for r in records if map_class(r) == "stable"
                 and r.get("ii_barrier") is not None]
     vmax = max(barriers) if barriers else 1.0
     scatter = None
     for ax, value in zip(axes[0], facets, strict=True):
         chosen = [r for r in records if facet is None or r.get(facet) == value]
         for cls, (label, marker, color) in _CLASSES.items():
-            pts = [(r[x], r[y]) for r in chosen if _class(r) == cls and x in r and y in r]
+            pts = [(r[x], r[y]) for r in chosen if map_class(r) == cls and x in r and y in r]
             if pts:
                 ax.scatter(*zip(*pts, strict=True), marker=marker, c=color, s=36, label=label,
                            linewidths=1.2)
-        stable = [r for r in chosen if _class(r) == "stable"]
+        stable = [r for r in chosen if map_class(r) == "stable"]
         if stable:
             scatter = ax.scatter([r[x] for r in stable], [r[y] for r in stable], marker="o",
                                  c=[r.get("ii_barrier") or 0.0 for r in stable], cmap="viridis",

@@ -30,6 +30,9 @@ from .record import CRASHED, Record, Task, compute
 
 __all__ = ["DaskCluster", "InProcess", "LocalPool", "default_workers", "make_backend"]
 
+#: seconds to wait for a Dask scheduler to answer
+CONNECT_TIMEOUT = 30.0
+
 
 def default_workers() -> int:
     """The cores this process may use."""
@@ -133,7 +136,7 @@ class DaskCluster:
                                "pip install 'scaledskin[sweep]'") from None
         self.running = 0
         try:
-            self._client = Client(address, timeout=30, set_as_default=False)
+            self._client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
         except OSError as exc:
             raise RuntimeError(f"cannot reach the Dask scheduler at {address} ({exc})") from None
 
@@ -149,7 +152,7 @@ class DaskCluster:
         futures = {self._client.submit(compute, task, key=f"scaledskin-{task.id}", pure=False,
                                        retries=1): task for task in tasks}
         remaining = len(futures)
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=self._client.loop):
             remaining -= 1
             self.running = min(remaining, self.cores)
             task = futures[future]

@@ -1,0 +1,121 @@
+"""Sweeps that lose nothing (:mod:`scaledskin.sweep.run`): killed with SIGKILL at random
+moments and restarted, a sweep ends with exactly the rows of an uninterrupted run; local
+worker processes give the rows of the in-process path; a restart computes only what is
+missing."""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from scaledskin.sweep import load_sweep, open_store, sweep
+from scaledskin.sweep.store import StoreBusy
+from sweep_files import write_sweep
+
+pytestmark = pytest.mark.integration
+
+#: 40 designs of the both-faces family, about 25 ms each
+KILL_GRID = """
+t_star = [0.02, 0.03, 0.04, 0.05]
+d_star = { from = 0.02, to = 0.08, num = 5 }
+count = [2, 3]
+"""
+
+
+def _rows(store_path):
+    """Every row, without the columns that vary from run to run (``*_seconds``)."""
+    with open_store(store_path) as store:
+        return [{k: v for k, v in r.items() if not k.endswith("_seconds")}
+                for r in store.records()]
+
+
+def _count(store_path) -> int:
+    """Rows committed so far (0 before the store exists), read while a sweep writes."""
+    if not store_path.exists():
+        return 0
+    try:
+        with open_store(store_path) as store:
+            return len(store)
+    except Exception:  # noqa: BLE001 - the writer may be creating the schema right now
+        return 0
+
+
+def _cli(*args):
+    return [sys.executable, "-m", "scaledskin.face.cli", *map(str, args)]
+
+
+def test_a_sweep_killed_three_times_ends_with_the_rows_of_one_run(tmp_path):
+    path = write_sweep(tmp_path, KILL_GRID)
+    reference = tmp_path / "reference.sqlite"
+    sweep(load_sweep(path), reference, workers=0)
+    expected = _rows(reference)
+    assert len(expected) == 40
+
+    store = tmp_path / "killed.sqlite"
+    # random moments (the same in every run of the test): once the store holds a random
+    # number of rows, after a random further delay, so a kill lands while a design is being
+    # computed, sent back or committed
+    rng = random.Random(20261215)
+    counts = []
+    for low, high in ((2, 10), (14, 22), (26, 34)):
+        target, extra = rng.randint(low, high), rng.uniform(0.0, 0.06)
+        proc = subprocess.Popen(_cli("sweep", path, "--out", store, "--workers", 1, "--quiet"),
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.monotonic() + 60
+        while _count(store) < target and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+        time.sleep(extra)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        rows = _rows(store)  # whatever the moment, what is there reads back whole
+        ids = [r["id"] for r in rows]
+        assert len(ids) == len(set(ids))
+        assert all(r in expected for r in rows)
+        counts.append(len(rows))
+    assert counts == sorted(counts)  # nothing committed is ever lost
+    assert 0 < counts[0] and counts[-1] < 40  # the kills fell inside the sweep
+    print("rows after each kill:", counts)
+    done = subprocess.run(_cli("sweep", path, "--out", store, "--workers", 1, "--quiet"),
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert f"{40 - (counts[-1] if counts else 0)} computed" in done.stdout
+    assert _rows(store) == expected
+
+
+def test_local_workers_give_the_rows_of_the_in_process_path(tmp_path):
+    path = write_sweep(tmp_path, 't_star = [0.02, 0.04]\nd_star = [0.03, 0.05]\n'
+                                 'count = [3, 20]\n')
+    spec = load_sweep(path)
+    a, b = tmp_path / "a.sqlite", tmp_path / "b.sqlite"
+    first = sweep(spec, a, workers=0)
+    sweep(spec, b, workers=2)
+    assert first.designs == 8 and first.computed == 8
+    assert first.failed == 2  # 20 scales do not fit at d* = 0.05: invalid, recorded
+    assert _rows(a) == _rows(b)
+
+
+def test_a_restart_computes_only_what_is_missing(tmp_path):
+    small = write_sweep(tmp_path, "t_star = [0.02, 0.04]\ncount = [3]\n", name="small")
+    big = write_sweep(tmp_path, "t_star = [0.02, 0.04, 0.06]\ncount = [3]\n", name="big")
+    store = tmp_path / "s.sqlite"
+    seen = []
+    sweep(load_sweep(small), store, workers=0)
+    summary = sweep(load_sweep(big), store, workers=0,
+                    progress=lambda p: seen.append((p.done, p.total, p.last_status)))
+    assert (summary.skipped, summary.computed) == (2, 1)
+    assert [(d, t) for d, t, _ in seen] == [(1, 1)]
+    assert seen[0][2] in ("converged", "jammed")  # t* = 0.06 jams in this model (P10)
+    again = sweep(load_sweep(big), store, workers=0)
+    assert (again.skipped, again.computed) == (3, 0)
+
+
+def test_two_sweeps_into_one_store_at_once_refuse_clearly(tmp_path):
+    path = write_sweep(tmp_path, "count = [3]\n")
+    store = tmp_path / "s.sqlite"
+    with open_store(store, create=True) as held, held.lock():
+        with pytest.raises(StoreBusy, match=f"pid {os.getpid()}"):
+            sweep(load_sweep(path), store, workers=0)
