@@ -212,3 +212,21 @@ def test_predict_parabola_secant_and_contacts():
     # two states: the secant; one: the state itself
     np.testing.assert_allclose(_predict(history[1:], t, "parabola"), secant, atol=1e-14)
     np.testing.assert_array_equal(_predict(history[:1], t, "parabola"), history[0].q)
+
+
+def test_a_path_that_stalls_below_round_off_ends_diverged():
+    # equilibria x = t up to t = 1, none beyond: the sub-steps close in on t = 1 (each one
+    # that converges resets the cut counter), until the step is lost to round-off
+    def energy(q):
+        return float("nan") if q[0] >= 1.0 else float(0.5 * (q[1] - q[0]) ** 2)
+
+    def gradient(q):
+        if q[0] >= 1.0:
+            return np.full(2, np.nan)
+        return np.array([-(q[1] - q[0]), q[1] - q[0]])
+
+    problem = _problem(energy, gradient, lambda q: 1.0)
+    result = follow_path(problem, np.zeros(2), [0.0, 0.5, 1.5], SolverSettings(max_cuts=3))
+    assert result.status is Status.DIVERGED
+    assert "round-off" in result.message
+    assert result.points[-1].t == pytest.approx(1.0, abs=1e-12) and result.points[-1].t < 1.0

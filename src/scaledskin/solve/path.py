@@ -172,6 +172,9 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
         while (targets[k] - points[-1].t) * sign > 1e-12 * abs(nominal):
             h = sign * min(abs(h), abs(targets[k] - points[-1].t))
             t = points[-1].t + h
+            if t == points[-1].t:  # cut below round-off: the path cannot advance
+                return end(Status.DIVERGED, f"the step fell below round-off near "
+                           f"t = {t:.6g} after {state['cuts']} step cuts")
             result = _solve(problem, _predict(history, t, settings.predictor), t, settings)
             if not budget.spend(result):
                 return end(Status.STEP_LIMIT, f"step budget spent near t = {t:.6g} "
