@@ -8,7 +8,13 @@ from solver_fakes import Ev
 
 from scaledskin.model.tangent import BandedTangent
 from scaledskin.solve.newton import SolverSettings
-from scaledskin.solve.path import PathPoint, _extrapolations, _predict, follow_path
+from scaledskin.solve.path import (
+    STALL_CUTS,
+    PathPoint,
+    _extrapolations,
+    _predict,
+    follow_path,
+)
 from scaledskin.solve.problem import Problem
 from scaledskin.solve.status import Status
 
@@ -214,9 +220,9 @@ def test_predict_parabola_secant_and_contacts():
     np.testing.assert_array_equal(_predict(history[:1], t, "parabola"), history[0].q)
 
 
-def test_a_path_that_stalls_below_round_off_ends_diverged():
-    # equilibria x = t up to t = 1, none beyond: the sub-steps close in on t = 1 (each one
-    # that converges resets the cut counter), until the step is lost to round-off
+def _ends_at_one():
+    """Equilibria x = t up to t = 1, none beyond (NaN energy)."""
+
     def energy(q):
         return float("nan") if q[0] >= 1.0 else float(0.5 * (q[1] - q[0]) ** 2)
 
@@ -225,8 +231,26 @@ def test_a_path_that_stalls_below_round_off_ends_diverged():
             return np.full(2, np.nan)
         return np.array([-(q[1] - q[0]), q[1] - q[0]])
 
-    problem = _problem(energy, gradient, lambda q: 1.0)
-    result = follow_path(problem, np.zeros(2), [0.0, 0.5, 1.5], SolverSettings(max_cuts=3))
+    return _problem(energy, gradient, lambda q: 1.0)
+
+
+def test_a_path_closing_in_on_a_limit_ends_as_stalled():
+    # each sub-step that converges is shorter than the one before (they close in on t = 1,
+    # and each resets the count of cuts in a row): the path ends after STALL_CUTS * max_cuts
+    # cuts within the step instead of crawling on
+    result = follow_path(_ends_at_one(), np.zeros(2), [0.0, 0.5, 1.5],
+                         SolverSettings(max_cuts=3))
+    assert result.status is Status.NONFINITE
+    assert f"{STALL_CUTS * 3 + 1} cuts within one step: stalled" in result.message
+    assert result.cuts == STALL_CUTS * 3 + 1
+    assert 1.0 - 1e-3 < result.points[-1].t < 1.0
+
+
+def test_a_path_that_stalls_below_round_off_ends_diverged():
+    # with 60 cuts allowed the sub-steps reach round-off of t = 1 before the cut limit
+    result = follow_path(_ends_at_one(), np.zeros(2), [0.0, 0.5, 1.5],
+                         SolverSettings(max_cuts=60, max_solves_per_step=10_000))
+    assert result.cuts < STALL_CUTS * 60  # round-off comes first
     assert result.status is Status.DIVERGED
     assert "round-off" in result.message
     assert result.points[-1].t == pytest.approx(1.0, abs=1e-12) and result.points[-1].t < 1.0

@@ -30,6 +30,10 @@ from .status import Status
 
 __all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
 
+#: a requested step ends the path after this many times ``max_cuts`` cuts in all, even when
+#: sub-steps in between converge (a stall)
+STALL_CUTS = 4
+
 
 class PathPoint(NamedTuple):
     """One converged state: parameter ``t``, DOFs ``q``, its ``evaluation``, the Newton
@@ -168,7 +172,8 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
         nominal = targets[k] - targets[k - 1]
         sign = math.copysign(1.0, nominal)
         h = nominal
-        consecutive = 0
+        consecutive = cuts_here = 0
+        stall = STALL_CUTS * settings.max_cuts
         while (targets[k] - points[-1].t) * sign > 1e-12 * abs(nominal):
             h = sign * min(abs(h), abs(targets[k] - points[-1].t))
             t = points[-1].t + h
@@ -181,10 +186,16 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                            f"({settings.max_solves_per_step} solves per step)")
             if not result.converged:
                 state["cuts"], consecutive, h = state["cuts"] + 1, consecutive + 1, 0.5 * h
-                if consecutive > settings.max_cuts:
+                cuts_here += 1
+                # at most max_cuts cuts in a row, and STALL_CUTS max_cuts within one step:
+                # sub-steps that converge ever shorter (a path closing in on a limit it
+                # cannot pass, a jam) reset the first count and would crawl on for ever
+                if consecutive > settings.max_cuts or cuts_here > stall:
                     status = Status.DIVERGED if result.finite else Status.NONFINITE
                     return end(status, f"no convergence near t = {t:.6g} after "
-                               f"{consecutive} step cuts")
+                               f"{consecutive} step cuts" + (
+                                   "" if consecutive > settings.max_cuts else
+                                   f" ({cuts_here} cuts within one step: stalled)"))
                 continue
             stable = _is_stable(result)  # reported even when not acted upon
             contacts = _contact_count(result.evaluation)
