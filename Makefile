@@ -36,7 +36,7 @@ $(BENCH_STAMP): pyproject.toml
 	\$$(pyenv root)/versions/3.12*/bin/python3.12); OpenSeesPy 3.8 needs one. Set BENCH_PYTHON=." >&2; exit 2; }
 	$(BENCH_PYTHON) -m venv $(BENCH_VENV)
 	$(BENCH_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(BENCH_VENV)/bin/python -m pip install --quiet -e ".[bench]" "openseespy>=3.8"
+	$(BENCH_VENV)/bin/python -m pip install --quiet -e ".[bench,sweep]" "openseespy>=3.8"
 	@$(BENCH_VENV)/bin/python -c "import openseespy.opensees" >/dev/null 2>&1 || { echo "make bench: \
 	openseespy does not load in $(BENCH_VENV) ($(BENCH_PYTHON)); on Debian/Ubuntu: apt-get install -y \
 	libblas3 liblapack3" >&2; exit 2; }

@@ -5,7 +5,8 @@
 
 Cases (see benchmarks/README.md): B1 bare-strip compression and B2 bare-strip landscape,
 each side by side with OpenSeesPy in the same process; B3 designs with scales (timed alone,
-with a per-phase profile); B4 ``scaledskin reproduce``. Every curve is checked against
+with a per-phase profile); B4 ``scaledskin reproduce``; B5 sweep throughput, local against
+Dask (designs per minute per core). Every curve is checked against
 the peer's before it is timed. Prints a table and writes ``benchmarks/results.md``
 (``results-quick.md`` for ``--quick`` or ``--only``).
 
@@ -29,7 +30,7 @@ sys.path.insert(0, str(HERE))
 
 from timing import PHASE_ORDER, Row, machine, markdown_table, text_table  # noqa: E402
 
-CASES = ("B1", "B2", "B3", "B4")
+CASES = ("B1", "B2", "B3", "B4", "B5")
 
 
 def _opensees_or_exit() -> None:
@@ -64,8 +65,9 @@ def _write(path: Path, info: dict, argv: list[str], rows: list[Row], broken: lis
     lines = ["# Benchmark results", "",
              "Written by `benchmarks/run.py`; see `benchmarks/README.md` for what each case "
              "compares. Times are CPU time (`time.process_time()`, B4: wall and the child's "
-             "CPU), medians of interleaved repetitions after one untimed warm-up; ratio = "
-             "scaledskin / OpenSees, in the same process and run.", ""]
+             "CPU; B5: wall), medians of interleaved repetitions after one untimed warm-up; "
+             "ratio = scaledskin / OpenSees, in the same process and run (B5: Dask wall / "
+             "local wall).", ""]
     lines += [f"- {k}: {v}" for k, v in info.items()]
     lines += [f"- command: `{' '.join(['python benchmarks/run.py', *argv])}`"
               + (" (`make bench`)" if not argv else ""),
@@ -160,6 +162,14 @@ def main(argv: list[str] | None = None) -> int:
         broken += b
         data.append(d)
         done("B4", r)
+    if "B5" in only:
+        from case_sweep import b5
+
+        r, b, d = b5(quick=a.quick)
+        rows += r
+        broken += b
+        data.append(d)
+        done("B5", r)
 
     seconds = time.perf_counter() - start
     print("\n" + text_table(rows))

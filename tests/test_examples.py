@@ -42,3 +42,30 @@ def test_stable_mode_two_example(tmp_path, capsys):
     assert two.stable and abs(two.delta_T_star) < 0.01
     assert "II at" in capsys.readouterr().out
     assert (tmp_path / "modes.json").exists()
+
+
+def test_the_fig10_family_sweep_holds_the_papers_designs():
+    # the README's map: the figure-10 designs (paper.designs.normalised, both faces) are
+    # grid points of examples/sweeps/fig10_family.toml with the same ids, so the map and
+    # `scaledskin reproduce` compare at the same designs
+    from scaledskin.paper.designs import normalised
+    from scaledskin.paper.figures import STEPS
+    from scaledskin.sweep import load_sweep
+    from scaledskin.sweep.spec import design_id
+
+    spec = load_sweep(EXAMPLES / "sweeps" / "fig10_family.toml")
+    assert len(spec) >= 200
+    assert spec.study.steps == STEPS and spec.study.end_shortening_star == 0.1
+    ids = {p.id for p in spec.points()}
+    paper = ([normalised(3, t, gap_star=0.05, face="both") for t in (0.02, 0.04, 0.06, 0.09)]
+             + [normalised(3, 0.04, gap_star=d, face="both") for d in (0.03, 0.08)]
+             + [normalised(n, 0.04, gap_star=0.03, face="both") for n in (2, 4)])
+    assert {design_id(d, spec.study) for d in paper} <= ids
+
+
+def test_the_search_example_is_valid():
+    from scaledskin.sweep.search import load_search
+
+    spec = load_search(EXAMPLES / "sweeps" / "best_mode_ii.toml")
+    assert spec.constraints.min_coverage == 0.8  # the best fig. 10 design's, 1 - 4 * 0.05
+    assert set(spec.space) == {"t_star", "d_star"}

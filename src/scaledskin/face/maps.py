@@ -87,7 +87,8 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    axes[0][-1].legend(handles, labels, fontsize=7, loc="best")
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels),
+               bbox_to_anchor=(0.5, -0.06), frameon=False)
     if scatter is not None:
         fig.colorbar(scatter, ax=list(axes[0]), label="mode II barrier (U0)", shrink=0.9)
     if facet and title:
