@@ -30,6 +30,10 @@ def verdict(modes: dict) -> tuple[str, float | None]:
     return ("stable", barrier) if barrier > 0 else ("unstable", None)
 
 
+def _show(verdict_: str, barrier: float | None) -> str:
+    return f"{verdict_} ({barrier:.3f} U0)" if barrier else verdict_
+
+
 def main(store_path: str, results: str) -> int:
     store = open_store(store_path)
     shared = differ = 0
@@ -47,9 +51,8 @@ def main(store_path: str, results: str) -> int:
         theirs = row.get("ii_verdict")
         shared += 1
         differ += ours != theirs
-        show = (lambda v, b: f"{v} ({b:.3f} U0)" if b else v)
-        print(f"| {path.parent.relative_to(results)} | {key} | {show(ours, barrier)} | "
-              f"{show(theirs, row.get('ii_barrier'))} |")
+        print(f"| {path.parent.relative_to(results)} | {key} | {_show(ours, barrier)} | "
+              f"{_show(theirs, row.get('ii_barrier'))} |")
     print(f"\n{shared} designs shared, {differ} verdicts differ")
     return 1 if differ or not shared else 0
 

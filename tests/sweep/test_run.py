@@ -119,3 +119,55 @@ def test_two_sweeps_into_one_store_at_once_refuse_clearly(tmp_path):
     with open_store(store, create=True) as held, held.lock():
         with pytest.raises(StoreBusy, match=f"pid {os.getpid()}"):
             sweep(load_sweep(path), store, workers=0)
+
+
+def test_a_design_interrupted_by_ctrl_c_is_not_committed(tmp_path, monkeypatch):
+    # Ctrl-C inside a study ends it `interrupted` (its states kept); such a row is no result
+    # and must be computed again by the next run, not stored
+    import scaledskin.sweep.run as run
+    from scaledskin.sweep.record import Record
+
+    real = run.make_backend
+
+    class Interrupting:
+        running = 0
+
+        def __init__(self, backend):
+            self.backend = backend
+
+        def run(self, tasks):
+            for record in self.backend.run(tasks):
+                row = dict(record.row, status="interrupted")
+                yield Record(record.id, row, record.curves)
+
+        def close(self):
+            self.backend.close()
+
+    monkeypatch.setattr(run, "make_backend", lambda w, s: Interrupting(real(w, s)))
+    path = write_sweep(tmp_path, "count = [3]\n")
+    summary = sweep(load_sweep(path), tmp_path / "s.sqlite", workers=0)
+    assert summary.computed == 0
+    with open_store(tmp_path / "s.sqlite") as store:
+        assert len(store) == 0
+
+
+def test_workers_exit_when_the_sweep_is_killed(tmp_path):
+    # a SIGKILL-ed sweep leaves no worker computing on (and writing nothing: only the
+    # sweep's own process writes the store)
+    psutil = pytest.importorskip("psutil")
+    path = write_sweep(tmp_path, KILL_GRID)
+    store = tmp_path / "s.sqlite"
+    proc = subprocess.Popen(_cli("sweep", path, "--out", store, "--workers", 2, "--quiet"),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while _count(store) < 2 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    children = psutil.Process(proc.pid).children(recursive=True)
+    assert children  # the worker processes
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    gone, alive = psutil.wait_procs(children, timeout=10)
+    assert not alive, [p.cmdline() for p in alive]
+    rows = _count(store)
+    time.sleep(0.5)
+    assert _count(store) == rows  # nothing more was written

@@ -18,7 +18,7 @@ from .spec import Point, SweepSpec
 from .store import open_store
 from .workers import make_backend
 
-__all__ = ["SweepProgress", "SweepSummary", "sweep", "tasks_of"]
+__all__ = ["SweepProgress", "SweepSummary", "commit", "sweep", "tasks_of"]
 
 
 @dataclass(frozen=True)
@@ -48,6 +48,14 @@ class SweepSummary:
 def is_failure(status: str) -> bool:
     """Whether a row's status is a failure of the computation (a jam is a verdict)."""
     return status not in (Status.CONVERGED, Status.JAMMED)
+
+
+def commit(db, record, design_json: str | None, study: dict) -> bool:
+    """Commit a finished design; a study ended by Ctrl-C (``interrupted``) is not a result
+    and is left for the next run. False when nothing was written."""
+    if record.row["status"] == Status.INTERRUPTED:
+        return False
+    return db.put(record, design_json, study)
 
 
 def tasks_of(points: list[Point], study: dict, skip: set[str]) -> list[Task]:
@@ -104,7 +112,8 @@ def sweep(spec: SweepSpec, store: str | Path, workers: int | None = None,
             backend = make_backend(workers, scheduler)
             try:
                 for record in backend.run(tasks):
-                    db.put(record, by_id[record.id].design_json, study)
+                    if not commit(db, record, by_id[record.id].design_json, study):
+                        continue
                     done += 1
                     failed += is_failure(record.row["status"])
                     if progress:

@@ -40,7 +40,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..model.layout import coverage
-from .run import tasks_of
+from .run import commit, tasks_of
 from .spec import SweepError, SweepSpec, _applier, sweep_from_dict
 from .store import open_store
 from .workers import default_workers, make_backend
@@ -290,7 +290,8 @@ def search(spec: SearchSpec, store: str | Path, workers: int | None = None,
                 by_id = {t.id: t for t in tasks}
                 rows = {}
                 for record in (backend.run(tasks) if tasks else ()):
-                    db.put(record, by_id[record.id].design_json, wanted)
+                    if not commit(db, record, by_id[record.id].design_json, wanted):
+                        raise KeyboardInterrupt  # a study stopped by Ctrl-C
                     rows[record.id] = record.row
                     computed += 1
                 for k in to_run:
