@@ -18,7 +18,7 @@ FAMILY = ROOT / "examples" / "sweeps" / "fig10_family.toml"
 
 
 def _rows(store):
-    from scaledskin.sweep import open_store
+    from scaledskin.sweeps import open_store
 
     with open_store(store) as db:
         return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in db.records()]
@@ -29,8 +29,8 @@ def b5(quick: bool = False) -> tuple[list[Row], list[str], dict]:
 
     import distributed
 
-    from scaledskin.sweep import load_sweep, sweep
-    from scaledskin.sweep.workers import default_workers
+    from scaledskin.sweeps import load_sweep, sweep
+    from scaledskin.sweeps.workers import default_workers
 
     spec = load_sweep(FAMILY)
     if quick:  # the N_s = 3 slice: 56 designs

@@ -50,8 +50,8 @@ def test_the_fig10_family_sweep_holds_the_papers_designs():
     # `scaledskin reproduce` compare at the same designs
     from scaledskin.paper.designs import normalised
     from scaledskin.paper.figures import STEPS
-    from scaledskin.sweep import load_sweep
-    from scaledskin.sweep.spec import design_id
+    from scaledskin.sweeps import load_sweep
+    from scaledskin.sweeps.spec import design_id
 
     spec = load_sweep(EXAMPLES / "sweeps" / "fig10_family.toml")
     assert len(spec) >= 200
@@ -64,7 +64,7 @@ def test_the_fig10_family_sweep_holds_the_papers_designs():
 
 
 def test_the_search_example_is_valid():
-    from scaledskin.sweep.search import load_search
+    from scaledskin.sweeps.search import load_search
 
     spec = load_search(EXAMPLES / "sweeps" / "best_mode_ii.toml")
     assert spec.constraints.min_coverage == 0.8  # the best fig. 10 design's, 1 - 4 * 0.05

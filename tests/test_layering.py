@@ -27,9 +27,9 @@ ROOT_NAME = "scaledskin"
 FORBIDDEN = {
     "model": ("solve", "studies", "paper", "face"),
     "solve": ("model", "studies", "paper", "face"),
-    "studies": ("paper", "face", "sweep"),
-    "sweep": ("paper", "face"),
-    "paper": ("face", "sweep"),
+    "studies": ("paper", "face", "sweeps"),
+    "sweeps": ("paper", "face"),
+    "paper": ("face", "sweeps"),
 }
 
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from scaledskin import design_from_dict
 from scaledskin.paper.figures import STEPS
-from scaledskin.sweep import open_store
-from scaledskin.sweep.spec import StudySpec, design_id
+from scaledskin.sweeps import open_store
+from scaledskin.sweeps.spec import StudySpec, design_id
 
 
 def verdict(modes: dict) -> tuple[str, float | None]:

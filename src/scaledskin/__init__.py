@@ -5,6 +5,9 @@ The public API::
     design = scaledskin.load_design("design.toml")      # or scaledskin.design_from_dict({...})
     result = scaledskin.compress(design, to=6.0, steps=120)
     scaledskin.save(result, "out/")                     # CSV, JSON and figures
+
+    scaledskin.sweep("fig10.toml", "fig10.sqlite")      # a design map, into a store
+    table = scaledskin.open_store("fig10.sqlite").to_pandas()
 """
 
 from ._threads import set_blas_threads as set_blas_threads
@@ -26,6 +29,9 @@ from .studies.compression import CompressionResult as CompressionResult
 from .studies.compression import compress as compress
 from .studies.landscape import LandscapeResult as LandscapeResult
 from .studies.landscape import landscape as landscape
+from .sweeps.run import sweep as sweep
+from .sweeps.spec import load_sweep as load_sweep
+from .sweeps.store import open_store as open_store
 
 
 def save(result: CompressionResult | LandscapeResult, directory, **options):

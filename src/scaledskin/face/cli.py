@@ -163,8 +163,8 @@ def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: s
     Each design is committed as it finishes; a sweep stopped at any moment and started
     again with the same command computes only what is missing. Exits 0 when every design
     has its row (failed designs included: their status is in the table)."""
-    from ..sweep import StoreError, SweepError, load_sweep
-    from ..sweep.run import sweep
+    from ..sweeps import StoreError, SweepError, load_sweep
+    from ..sweeps.run import sweep
 
     try:
         spec = load_sweep(sweep_file)
@@ -197,7 +197,7 @@ def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: s
 
 
 def _open(store: Path):
-    from ..sweep import StoreError, open_store
+    from ..sweeps import StoreError, open_store
 
     try:
         return open_store(store)
@@ -304,8 +304,8 @@ def show_command(store: Path, design_id: str, out: Path) -> None:
 def optimize_command(search_file: Path, out: Path, report: Path | None, workers: int | None,
                      scheduler: str | None, quiet: bool) -> None:
     """Search the space of SEARCH_FILE (TOML) for the largest mode II stability margin."""
-    from ..sweep import StoreError, SweepError
-    from ..sweep.search import load_search, search
+    from ..sweeps import StoreError, SweepError
+    from ..sweeps.search import load_search, search
     from .io import write_json
     from .maps import show_design
 

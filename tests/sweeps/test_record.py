@@ -1,4 +1,4 @@
-"""One design computed (:func:`scaledskin.sweep.record.compute`): its row carries the same
+"""One design computed (:func:`scaledskin.sweeps.record.compute`): its row carries the same
 verdicts as the study run directly, its curves round-trip, and a failure is a row."""
 
 import numpy as np
@@ -6,8 +6,8 @@ import pytest
 
 import scaledskin
 from scaledskin.studies.landscape import PROBE_SETTINGS
-from scaledskin.sweep.record import Task, compute, pack_curves, unpack_curves
-from scaledskin.sweep.spec import sweep_from_dict
+from scaledskin.sweeps.record import Task, compute, pack_curves, unpack_curves
+from scaledskin.sweeps.spec import sweep_from_dict
 
 pytestmark = pytest.mark.unit
 
@@ -62,7 +62,7 @@ def test_an_invalid_point_is_a_row_with_its_reason():
 
 
 def test_a_study_that_raises_is_a_row_not_a_crash(monkeypatch):
-    import scaledskin.sweep.record as rec
+    import scaledskin.sweeps.record as rec
 
     def boom(*args, **kwargs):
         raise ZeroDivisionError("a bug met by one design")

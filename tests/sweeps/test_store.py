@@ -1,4 +1,4 @@
-"""The store (:mod:`scaledskin.sweep.store`): one commit per design, no duplicates, one
+"""The store (:mod:`scaledskin.sweeps.store`): one commit per design, no duplicates, one
 writer at a time, clear errors for what is not a store."""
 
 import json
@@ -6,8 +6,8 @@ import sqlite3
 
 import pytest
 
-from scaledskin.sweep.record import Record, pack_curves
-from scaledskin.sweep.store import StoreBusy, StoreError, open_store
+from scaledskin.sweeps.record import Record, pack_curves
+from scaledskin.sweeps.store import StoreBusy, StoreError, open_store
 
 pytestmark = pytest.mark.unit
 

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from scaledskin.sweep import load_sweep, open_store, sweep
+from scaledskin.sweeps import load_sweep, open_store, sweep
 from sweep_files import write_sweep
 
 pytestmark = pytest.mark.integration
@@ -47,7 +47,7 @@ def test_a_sweep_through_the_scheduler_gives_the_local_rows(tmp_path, cluster):
 
 
 def test_an_unreachable_scheduler_is_a_clear_error(monkeypatch):
-    from scaledskin.sweep import workers
+    from scaledskin.sweeps import workers
 
     monkeypatch.setattr(workers, "CONNECT_TIMEOUT", 1.0)
     with pytest.raises(RuntimeError, match="cannot reach the Dask scheduler at tcp://127.0.0.1:9"):

@@ -3,9 +3,9 @@ the best design.
 
 ::
 
-    spec = scaledskin.sweep.load_sweep("fig10.toml")
-    scaledskin.sweep.sweep(spec, "fig10.sqlite")           # local worker processes
-    table = scaledskin.sweep.open_store("fig10.sqlite").to_pandas()
+    spec = scaledskin.sweeps.load_sweep("fig10.toml")
+    scaledskin.sweeps.sweep(spec, "fig10.sqlite")           # local worker processes
+    table = scaledskin.sweeps.open_store("fig10.sqlite").to_pandas()
 
 :mod:`.spec` reads sweep files, :mod:`.record` computes one design (a pure function),
 :mod:`.workers` runs many (here, local processes, Dask), :mod:`.store` keeps them,

@@ -1,11 +1,11 @@
-"""The design search (:mod:`scaledskin.sweep.search`): it keeps to its constraints, reuses
+"""The design search (:mod:`scaledskin.sweeps.search`): it keeps to its constraints, reuses
 what the store holds, and is reproducible from its seed."""
 
 import pytest
 
-from scaledskin.sweep import open_store
-from scaledskin.sweep.search import PENALTY, load_search, margin, search, search_from_dict
-from scaledskin.sweep.spec import SweepError
+from scaledskin.sweeps import open_store
+from scaledskin.sweeps.search import PENALTY, load_search, margin, search, search_from_dict
+from scaledskin.sweeps.spec import SweepError
 
 pytestmark = pytest.mark.integration
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..solve.status import Status
 from .record import Task
-from .spec import Point, SweepSpec
+from .spec import Point, SweepSpec, load_sweep, sweep_from_dict
 from .store import open_store
 from .workers import make_backend
 
@@ -71,7 +71,7 @@ def tasks_of(points: list[Point], study: dict, skip: set[str]) -> list[Task]:
     return tasks
 
 
-def sweep(spec: SweepSpec, store: str | Path, workers: int | None = None,
+def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int | None = None,
           scheduler: str | None = None,
           progress: Callable[[SweepProgress], None] | None = None,
           on_start: Callable[[int, int], None] | None = None) -> SweepSummary:
@@ -79,8 +79,9 @@ def sweep(spec: SweepSpec, store: str | Path, workers: int | None = None,
 
     Parameters
     ----------
-    spec : SweepSpec
-        From :func:`~.spec.load_sweep` or :func:`~.spec.sweep_from_dict`.
+    spec : SweepSpec, path or mapping
+        A validated sweep (:func:`~.spec.load_sweep`, :func:`~.spec.sweep_from_dict`), a
+        sweep file's path, or a mapping as read from one.
     store : str or Path
         The store file (created if missing).
     workers : int, optional
@@ -98,6 +99,10 @@ def sweep(spec: SweepSpec, store: str | Path, workers: int | None = None,
     StoreBusy
         Another sweep is writing to ``store``.
     """
+    if isinstance(spec, dict):
+        spec = sweep_from_dict(spec)
+    elif not isinstance(spec, SweepSpec):
+        spec = load_sweep(spec)
     points = spec.points()
     study = spec.study.to_dict()
     with open_store(store, create=True) as db, db.lock():

@@ -1,10 +1,10 @@
-"""Sweep files (:mod:`scaledskin.sweep.spec`): the grid they describe, and a clear error for
+"""Sweep files (:mod:`scaledskin.sweeps.spec`): the grid they describe, and a clear error for
 every file that cannot run, before anything runs."""
 
 import pytest
 
 from scaledskin.paper.designs import normalised
-from scaledskin.sweep.spec import StudySpec, SweepError, design_id, load_sweep, sweep_from_dict
+from scaledskin.sweeps.spec import StudySpec, SweepError, design_id, load_sweep, sweep_from_dict
 from sweep_files import GRID, write_sweep
 
 pytestmark = pytest.mark.unit

@@ -1,4 +1,4 @@
-"""Sweeps that lose nothing (:mod:`scaledskin.sweep.run`): killed with SIGKILL at random
+"""Sweeps that lose nothing (:mod:`scaledskin.sweeps.run`): killed with SIGKILL at random
 moments and restarted, a sweep ends with exactly the rows of an uninterrupted run; local
 worker processes give the rows of the in-process path; a restart computes only what is
 missing."""
@@ -12,8 +12,8 @@ import time
 
 import pytest
 
-from scaledskin.sweep import load_sweep, open_store, sweep
-from scaledskin.sweep.store import StoreBusy
+from scaledskin.sweeps import load_sweep, open_store, sweep
+from scaledskin.sweeps.store import StoreBusy
 from sweep_files import write_sweep
 
 pytestmark = pytest.mark.integration
@@ -124,8 +124,8 @@ def test_two_sweeps_into_one_store_at_once_refuse_clearly(tmp_path):
 def test_a_design_interrupted_by_ctrl_c_is_not_committed(tmp_path, monkeypatch):
     # Ctrl-C inside a study ends it `interrupted` (its states kept); such a row is no result
     # and must be computed again by the next run, not stored
-    import scaledskin.sweep.run as run
-    from scaledskin.sweep.record import Record
+    import scaledskin.sweeps.run as run
+    from scaledskin.sweeps.record import Record
 
     real = run.make_backend
 
