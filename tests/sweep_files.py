@@ -31,3 +31,15 @@ t_star = [0.02, 0.04]
 d_star = { from = 0.03, to = 0.05, num = 3 }
 count = [3, 20]
 """
+
+
+def compute_or_die(task):
+    """:func:`scaledskin.sweeps.record.compute`, except that the worker process dies (as on
+    running out of memory) on a design with ``count = 5``."""
+    import os
+
+    from scaledskin.sweeps.record import compute
+
+    if task.params.get("count") == 5:
+        os._exit(9)
+    return compute(task)

@@ -110,3 +110,27 @@ batch = 2
     assert margins == sorted(margins, reverse=True)
     assert all(r["coverage"] >= 0.75 - 1e-12 for r in report["ranked"])
     assert (tmp_path / "best-best" / "landscape.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_output_paths_and_stores_without_landscapes_are_clear_errors(store, tmp_path):
+    bad = run("map", store, "--x", "t_star", "--y", "d_star", "--out", tmp_path / "m.xyz")
+    assert bad.exit_code == 2 and "give a file ending in .png" in bad.output
+    (tmp_path / "afile").write_text("x", encoding="utf-8")
+    bad = run("table", store, "--out", tmp_path / "afile" / "t.csv")
+    assert bad.exit_code == 2 and "cannot write there" in bad.output
+    nested = tmp_path / "new" / "t.csv"  # a missing folder is made
+    assert run("table", store, "--out", nested).exit_code == 0 and nested.exists()
+    compress = write_sweep(tmp_path, "count = [3]\n", name="c",
+                           study='[study]\nkind = "compress"\nto_star = 0.02\nsteps = 5\n')
+    cstore = tmp_path / "c.sqlite"
+    assert run("sweep", compress, "--out", cstore, "--workers", 0, "--quiet").exit_code == 0
+    bad = run("map", cstore, "--x", "count", "--y", "count", "--out", tmp_path / "m.png")
+    assert bad.exit_code == 2 and "compressions only" in bad.output
+
+
+def test_an_empty_store_says_so(tmp_path):
+    from scaledskin.sweeps import open_store
+
+    open_store(tmp_path / "e.sqlite", create=True).close()
+    result = run("table", tmp_path / "e.sqlite")
+    assert result.exit_code == 0 and "holds no design yet" in result.output

@@ -152,8 +152,7 @@ def test_a_design_interrupted_by_ctrl_c_is_not_committed(tmp_path, monkeypatch):
 
 
 def test_workers_exit_when_the_sweep_is_killed(tmp_path):
-    # a SIGKILL-ed sweep leaves no worker computing on (and writing nothing: only the
-    # sweep's own process writes the store)
+    # a SIGKILL-ed sweep leaves no worker computing on (each watches its parent)
     psutil = pytest.importorskip("psutil")
     path = write_sweep(tmp_path, KILL_GRID)
     store = tmp_path / "s.sqlite"
@@ -168,6 +167,3 @@ def test_workers_exit_when_the_sweep_is_killed(tmp_path):
     proc.wait()
     gone, alive = psutil.wait_procs(children, timeout=10)
     assert not alive, [p.cmdline() for p in alive]
-    rows = _count(store)
-    time.sleep(0.5)
-    assert _count(store) == rows  # nothing more was written

@@ -35,11 +35,11 @@ def test_margin_is_the_barrier_of_a_stable_mode_ii_and_orders_the_rest():
     assert ranks == sorted(ranks, reverse=True) and max(ranks) < 0
 
 
-def test_a_search_keeps_its_constraint_reuses_the_store_and_repeats(tmp_path):
+def test_a_search_keeps_its_constraint_and_repeats_from_its_seed(tmp_path):
     spec = _spec()
     store = tmp_path / "s.sqlite"
     first = search(spec, store, workers=0)
-    assert first.computed + first.reused == len(first.ranked) == 6
+    assert first.computed == len(first.ranked) == 6
     # every design it reports meets the coverage constraint: 1 - (N_s + 1) d* >= 0.75
     for value, _, params, row in first.ranked:
         assert row["coverage"] >= 0.75 - 1e-12
@@ -48,11 +48,24 @@ def test_a_search_keeps_its_constraint_reuses_the_store_and_repeats(tmp_path):
     assert first.best[0] == max(v for v, *_ in first.ranked)
     with open_store(store) as db:
         assert len(db) == first.computed
-    again = search(spec, store, workers=0)  # all six are in the store now
-    assert (again.computed, again.reused) == (0, 6)
     # the same seed on a fresh store: the same designs
     fresh = search(spec, tmp_path / "t.sqlite", workers=0)
     assert [i for _, i, _, _ in fresh.ranked] == [i for _, i, _, _ in first.ranked]
+
+
+def test_a_search_never_computes_a_design_the_store_holds(tmp_path):
+    # a space of four designs: six trials meet some twice, and a second run of six more
+    # computes at most the ones still missing
+    spec = search_from_dict({
+        "base": BASE, "search": {"t_star": [0.02, 0.04], "count": [2, 3]},
+        "study": {"kind": "landscape", "steps": 16},
+        "optimizer": {"trials": 6, "batch": 2, "seed": 1}})
+    store = tmp_path / "s.sqlite"
+    first = search(spec, store, workers=0)
+    again = search(spec, store, workers=0)
+    assert again.reused >= first.computed  # the store's designs seed the second run
+    with open_store(store) as db:
+        assert len(db) == first.computed + again.computed <= 4
 
 
 def test_an_impossible_constraint_evaluates_nothing(tmp_path):
@@ -71,6 +84,12 @@ def test_bad_search_files_are_clear_errors(tmp_path):
     with pytest.raises(SweepError, match="unknown parameter"):
         search_from_dict({"base": BASE, "search": {"tstar": [1]},
                           "study": {"kind": "landscape"}})
+    with pytest.raises(SweepError, match="add `integer = true`"):
+        search_from_dict({"base": BASE, "search": {"count": {"from": 2, "to": 5}},
+                          "study": {"kind": "landscape"}})
+    with pytest.raises(SweepError, match="needs kind = \"landscape\""):
+        search_from_dict({"base": BASE, "search": {"count": [2, 3]},
+                          "study": {"kind": "compress", "to_star": 0.1}})
     with pytest.raises(SweepError, match="optimizer"):
         search_from_dict({"base": BASE, "search": {"count": [2, 3]},
                           "study": {"kind": "landscape"}, "optimizer": {"trails": 3}})

@@ -138,3 +138,52 @@ def test_base_from_a_design_file_relative_to_the_sweep(tmp_path):
     spec = load_sweep(path)
     assert [p.design.scales[0].gap for p in spec.points()] == [1.0, 2.0]
     assert spec.points()[0].design.scales[0].face == "top"
+
+
+def test_dotted_keys_in_a_toml_file(tmp_path):
+    # TOML reads `mesh.elements_per_segment = [...]` as a nested table
+    path = write_sweep(tmp_path, "mesh.elements_per_segment = [2, 4]\n"
+                                 "membrane.thickness = { from = 1.0, to = 1.4, num = 2 }\n")
+    spec = load_sweep(path)
+    assert set(spec.parameters) == {"mesh.elements_per_segment", "membrane.thickness"}
+    assert {p.design.mesh.elements_per_segment for p in spec.points()} == {2, 4}
+
+
+def test_normalised_parameters_follow_a_varied_membrane_length():
+    for order in (("t_star", "membrane.length"), ("membrane.length", "t_star")):
+        values = {"t_star": [0.04], "membrane.length": [100.0]}
+        (point,) = _spec({k: values[k] for k in order}).points()
+        assert point.design.scales[0].thickness == pytest.approx(4.0)  # 0.04 * 100
+
+
+def test_two_names_for_one_field_cannot_vary_together():
+    with pytest.raises(SweepError, match="`t_star` and `thickness` both set"):
+        _spec({"t_star": [0.04], "thickness": [3.0]})
+    with pytest.raises(SweepError, match="both set `scales.gap`"):
+        _spec({"d_star": [0.04], "scales.gap": [1.0]})
+
+
+def test_whole_numbers_may_be_written_as_floats_and_types_are_checked():
+    (point,) = _spec({"count": [3.0]}).points()
+    assert point.params["count"] == 3 and isinstance(point.params["count"], int)
+    for vary, words in (({"t_star": ["abc"]}, "give a number"),
+                        ({"t_star": [0.04, True]}, "give a number"),
+                        ({"count": [2.5]}, "whole number"),
+                        ({"count": {"from": 2, "to": 4, "num": 4}}, "whole number"),
+                        ({"face": ["sideways"]}, "top, bottom, both"),
+                        ({"membrane_thickness": ["thick"]}, "give a number")):
+        with pytest.raises(SweepError, match=words):
+            _spec(vary)
+
+
+def test_a_grid_too_large_is_refused_before_it_is_built():
+    with pytest.raises(SweepError, match="more than 1,000,000"):
+        _spec({"count": {"from": 1, "to": 2000}, "d_star": {"from": 0.01, "to": 0.02,
+                                                             "num": 1000}})
+
+
+def test_an_invalid_point_has_a_different_id_for_another_study():
+    bad = {"count": [40], "d_star": [0.05]}
+    a = _spec(bad).points()[0]
+    b = _spec(bad, study={"kind": "compress", "to_star": 0.1}).points()[0]
+    assert a.design is None and b.design is None and a.id != b.id

@@ -76,3 +76,22 @@ def test_lists_are_json_in_the_flat_records(tmp_path):
         store.put(_record("a", bifurcations=[0.1, -0.2]), None, {})
         (flat,) = store.records()
     assert json.loads(flat["bifurcations"]) == [0.1, -0.2]
+
+
+def test_a_foreign_sqlite_file_is_not_taken_over(tmp_path):
+    foreign = tmp_path / "foreign.sqlite"
+    con = sqlite3.connect(foreign)
+    con.execute("CREATE TABLE foo (x INTEGER)")
+    con.commit()
+    con.close()
+    with pytest.raises(StoreError, match="other tables"):
+        open_store(foreign, create=True)
+    tables = {r[0] for r in sqlite3.connect(foreign).execute(
+        "SELECT name FROM sqlite_master WHERE type='table'")}
+    assert tables == {"foo"}
+
+
+def test_a_store_under_a_file_is_a_clear_error(tmp_path):
+    (tmp_path / "afile").write_text("x", encoding="utf-8")
+    with pytest.raises(StoreError, match="is a file, not a folder"):
+        open_store(tmp_path / "afile" / "s.sqlite", create=True)

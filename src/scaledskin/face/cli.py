@@ -172,19 +172,22 @@ def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: s
         _fail(str(exc))
     bar = None
 
-    def start(todo: int, stored: int) -> None:
+    def start(todo: int, stored: int, others: int) -> None:
         nonlocal bar
-        where = scheduler or f"{workers if workers is not None else 'all'} local workers"
+        where = (f"on {scheduler}" if scheduler else "in this process" if workers == 0 else
+                 f"on {workers if workers is not None else 'all'} local workers")
         click.echo(f"{len(spec)} grid points, {stored} already in {out}, {todo} to compute "
-                   f"on {where}", err=True)
+                   f"{where}", err=True)
+        if others:
+            click.echo(f"note: {others} of the stored designs were computed by another "
+                       f"scaledskin version than {__version__}; their rows are kept (the "
+                       "version column says which)", err=True)
         bar = _progress_bar(todo, quiet, "sweep")
 
     try:
         summary = sweep(spec, out, workers=workers, scheduler=scheduler,
                         progress=lambda p: _sweep_progress(bar)(p), on_start=start)
-    except StoreError as exc:
-        _fail(str(exc))
-    except RuntimeError as exc:
+    except (StoreError, SweepError, RuntimeError) as exc:
         _fail(str(exc))
     except KeyboardInterrupt:
         _fail(f"interrupted; every finished design is in {out}: run the same command again "
@@ -194,6 +197,18 @@ def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: s
             bar.close()
     click.echo(f"{summary.computed} computed ({summary.failed} failed), {summary.skipped} "
                f"already stored; {summary.designs} designs in {out}")
+
+
+def _writable(path: Path, suffixes: tuple[str, ...] = ()) -> None:
+    """Exit 2 unless ``path`` can be written (its folder is made), before any work."""
+    if suffixes and path.suffix.lower() not in suffixes:
+        _fail(f"{path}: give a file ending in {', '.join(suffixes)}")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        _fail(f"{path}: cannot write there ({exc.strerror})")
+    if path.is_dir():
+        _fail(f"{path}: is a folder; give a file")
 
 
 def _open(store: Path):
@@ -215,15 +230,21 @@ def table_command(store: Path, fmt: str, out: Path | None) -> None:
     """Write the rows of STORE, one per design, sorted by design id."""
     import csv
 
+    from ..sweeps import StoreError
+
+    if out is not None:
+        _writable(out)
     with _open(store) as db:
         records = db.records()
+        if not records:
+            click.echo(f"{store}: the store holds no design yet", err=True)
         if fmt == "parquet":
             if out is None:
                 _fail("--format parquet needs --out FILE")
             try:
                 frame = db.to_pandas()
                 frame.to_parquet(out, index=False)
-            except ImportError as exc:
+            except (ImportError, StoreError) as exc:
                 _fail(f"--format parquet needs pandas and pyarrow ({exc}); "
                       "pip install pyarrow, or use --format csv")
             click.echo(f"{len(records)} designs written to {out}", err=True)
@@ -253,10 +274,14 @@ def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> No
     """Draw the mode II stability map of STORE over two of its parameters."""
     from .maps import map_class, stability_map
 
+    _writable(out, (".png", ".pdf", ".svg"))
     with _open(store) as db:
         records = [{**e.row.get("params", {}), **e.row} for e in db.entries()]
     if not records:
         _fail(f"{store}: the store holds no design yet")
+    if not any(r.get("kind") == "landscape" for r in records):
+        _fail(f"{store}: the map shows mode II's stability, from landscapes; this store holds "
+              "compressions only (use `scaledskin table`)")
     try:
         stability_map(records, x, y, out, facet=facet, title=store.name)
     except KeyError as exc:
@@ -328,10 +353,11 @@ def optimize_command(search_file: Path, out: Path, report: Path | None, workers:
                   "again to go on", 130)
     if result.best is None:
         _fail("the search evaluated no design", 1)
-    value, best_id, params, row = result.best
-    with _open(out) as db:
-        entry = db.entry(best_id)
-        show_design(entry, db.curves(best_id), report)
+    top = [i for _, i, _, _ in result.ranked[:TOP_DESIGNS]]
+    with _open(out) as db:  # the best in REPORT, the next ones in REPORT/2, REPORT/3
+        for rank, design_id in enumerate(top, start=1):
+            folder = report if rank == 1 else report / str(rank)
+            show_design(db.entry(design_id), db.curves(design_id), folder)
     write_json(report / "search.json", {
         "search": str(search_file), "store": str(out), "computed": result.computed,
         "reused": result.reused,
@@ -342,7 +368,12 @@ def optimize_command(search_file: Path, out: Path, report: Path | None, workers:
         shown = ", ".join(f"{k}={_short(x)}" for k, x in p.items())
         click.echo(f"  {i}  margin {v:+.4g}  ({r.get('ii_verdict')}, coverage "
                    f"{r.get('coverage', float('nan')):.3f})  {shown}")
-    click.echo(f"figures of the best design in {report}")
+    click.echo(f"figures of the best design in {report}"
+               + (f", of the next {len(top) - 1} in {report}/2 ..." if len(top) > 1 else ""))
+
+
+#: designs of a search whose figures are written
+TOP_DESIGNS = 3
 
 
 def _short(value) -> str:

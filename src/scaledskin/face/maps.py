@@ -49,13 +49,17 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
     Raises
     ------
     KeyError
-        A named parameter is in no record.
+        A named parameter is varied by no design of ``records`` (each a row with its
+        ``params``).
     """
+    known = sorted({k for r in records for k in r.get("params", {})})
     for name in (x, y) + ((facet,) if facet else ()):
-        if not any(name in r for r in records):
-            known = sorted({k for r in records for k in r.get("params", {})})
+        if name not in known:
             raise KeyError(f"no design has the parameter `{name}`; the store varies "
                            f"{', '.join(known) or 'nothing'}")
+    # a store may hold several sweeps: draw the designs that have both axes
+    records = [r for r in records if x in r["params"] and y in r["params"]
+               and (facet is None or facet in r["params"])]
     facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
     fig, axes = plt.subplots(1, len(facets), figsize=(4.2 * len(facets) + 1.2, 4.0),
                              squeeze=False, sharey=True)

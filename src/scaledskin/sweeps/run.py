@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from .._version import __version__
 from ..solve.status import Status
 from .record import Task
 from .spec import Point, SweepSpec, load_sweep, sweep_from_dict
@@ -74,7 +75,7 @@ def tasks_of(points: list[Point], study: dict, skip: set[str]) -> list[Task]:
 def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int | None = None,
           scheduler: str | None = None,
           progress: Callable[[SweepProgress], None] | None = None,
-          on_start: Callable[[int, int], None] | None = None) -> SweepSummary:
+          on_start: Callable[[int, int, int], None] | None = None) -> SweepSummary:
     """Compute every design of ``spec`` that ``store`` lacks, and commit each.
 
     Parameters
@@ -92,7 +93,8 @@ def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int |
     progress : callable, optional
         Called with a :class:`SweepProgress` after each committed design.
     on_start : callable, optional
-        Called with ``(to compute, already stored)`` before the first design starts.
+        Called with ``(to compute, already stored, of those stored by another software
+        version)`` before the first design starts.
 
     Raises
     ------
@@ -111,7 +113,10 @@ def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int |
         by_id = {t.id: t for t in tasks}
         distinct = len({p.id for p in points})
         if on_start:
-            on_start(len(tasks), distinct - len(tasks))
+            grid = {p.id for p in points}
+            others = sum(1 for e in db.entries() if e.id in grid
+                         and e.row.get("version") != __version__)
+            on_start(len(tasks), distinct - len(tasks), others)
         done = failed = 0
         if tasks:
             backend = make_backend(workers, scheduler)

@@ -14,7 +14,7 @@ A search file::
     [study]
     kind = "landscape"
     [optimizer]
-    trials = 60                         # designs evaluated in all (the store's included)
+    trials = 60                         # designs this run evaluates (the store's seed it)
     batch = 4                           # designs computed at once (default: the workers)
     seed = 0
 
@@ -23,8 +23,9 @@ energy barrier (``U0`` units) where it is stable, else a penalty that orders the
 (:data:`PENALTY`: unstable above no mode II above jammed above a failed computation).
 Designs that break a constraint are told their penalty without being computed. Every
 computed design goes into the store like a sweep's, by the same id, so a design the store
-already holds is never computed again, a killed search restarts where it stopped, and the
-store's earlier designs inside the space (a sweep's too) seed the sampler.
+already holds is never computed again, and the store's earlier designs inside the space (a
+sweep's, an earlier search's) seed the sampler: a killed search run again loses no computed
+design, though its sampler does not retrace the stopped run's exact sequence.
 """
 
 from __future__ import annotations
@@ -41,9 +42,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..model.layout import coverage
 from .run import commit, tasks_of
-from .spec import SweepError, SweepSpec, _applier, sweep_from_dict
+from .spec import WHOLE_PARAMETERS, SweepError, SweepSpec, _applier, sweep_from_dict
 from .store import open_store
-from .workers import default_workers, make_backend
+from .workers import make_backend
 
 __all__ = ["PENALTY", "SearchResult", "SearchSpec", "load_search", "margin", "search"]
 
@@ -147,6 +148,12 @@ def search_from_dict(data: dict, source: str = "search", root: Path | None = Non
             raise SweepError(f"{source}: [search] `{name}`: need finite `from` < `to`")
         if bound.log and bound.start <= 0:
             raise SweepError(f"{source}: [search] `{name}`: a log range needs `from` > 0")
+        if name in WHOLE_PARAMETERS and not bound.integer:
+            raise SweepError(f"{source}: [search] `{name}` is a whole number: add "
+                             "`integer = true` to its range")
+        if bound.integer and (bound.start != int(bound.start) or bound.stop != int(bound.stop)):
+            raise SweepError(f"{source}: [search] `{name}`: an integer range needs whole "
+                             "`from` and `to`")
         space[name] = bound
     # the base design and the study, validated as a sweep's with one point per dimension
     first = {n: (d[0] if isinstance(d, tuple) else
@@ -162,6 +169,9 @@ def search_from_dict(data: dict, source: str = "search", root: Path | None = Non
         problems = "; ".join(f"`{'.'.join(map(str, e['loc']))}`: {e['msg']}"
                              for e in exc.errors())
         raise SweepError(f"{source}: [constraints] / [optimizer]: {problems}") from None
+    if sweep.study.kind != "landscape":
+        raise SweepError(f"{source}: [study] kind = \"{sweep.study.kind}\": the search "
+                         "maximises mode II's margin, which needs kind = \"landscape\"")
     return SearchSpec(SweepSpec(sweep.base, (), sweep.study, sweep.name), space, constraints,
                       optimizer)
 
@@ -256,15 +266,17 @@ def search(spec: SearchSpec, store: str | Path, workers: int | None = None,
             if over is None:
                 evaluated[entry.id] = (value, params, entry.row)
         reused = len(evaluated)
-        batch = spec.optimizer.batch or max(1, default_workers() if workers is None
-                                            else workers)
         budget = spec.optimizer.trials
-        backend = make_backend(workers, scheduler) if reused < budget else None
+        backend = make_backend(workers, scheduler)
+        batch = spec.optimizer.batch or max(1, getattr(backend, "cores", None) or getattr(
+            backend, "workers", 1))
+        trials_done = 0
         try:
-            # a trial is a feasible design evaluated; designs that break a constraint are
-            # told their penalty without counting, up to MAX_ASKS times the budget
-            while len(evaluated) < budget and asked < MAX_ASKS * budget:
-                size = min(batch, budget - len(evaluated))
+            # a trial is a feasible design evaluated by this run (computed, or found in the
+            # store); designs that break a constraint are told their penalty without
+            # counting, up to MAX_ASKS times the budget
+            while trials_done < budget and asked < MAX_ASKS * budget:
+                size = min(batch, budget - trials_done)
                 with np.errstate(under="ignore"):  # TPE's densities underflow, harmlessly
                     trials = [study.ask(distributions) for _ in range(size)]
                 asked += size
@@ -278,12 +290,15 @@ def search(spec: SearchSpec, store: str | Path, workers: int | None = None,
                     over = penalty_of(coverage(point.design))
                     if over is not None:
                         values[k] = over
-                    elif point.id in evaluated:
+                        continue
+                    trials_done += 1
+                    if point.id in evaluated:
                         values[k] = evaluated[point.id][0]
                     elif point.id in db:
                         row = db.entry(point.id).row
                         values[k] = margin(row)
                         evaluated[point.id] = (values[k], point.params, row)
+                        reused += 1
                     else:
                         to_run.append(k)
                 tasks = tasks_of([points[k] for k in to_run], wanted, set())
@@ -301,11 +316,10 @@ def search(spec: SearchSpec, store: str | Path, workers: int | None = None,
                 for k, trial in enumerate(trials):  # told in the order asked: reproducible
                     study.tell(trial, values[k])
                 if progress:
-                    progress(len(evaluated), budget, max(v for v, _, _ in evaluated.values())
+                    progress(trials_done, budget, max(v for v, _, _ in evaluated.values())
                              if evaluated else float("nan"))
         finally:
-            if backend is not None:
-                backend.close()
+            backend.close()
     ranked = sorted(((v, i, p, r) for i, (v, p, r) in evaluated.items()),
                     key=lambda item: (-item[0], item[1]))
     return SearchResult(tuple(ranked), computed, reused)

@@ -97,6 +97,41 @@ PARAMETERS: dict[str, Callable[[dict, Any], None]] = {
 
 _DESIGN_TABLES = ("membrane", "imperfection", "mesh", "contact", "bond", "scales")
 
+#: the design field each named parameter sets (two names for one field cannot vary together)
+_TARGETS = {"t_star": "scales.thickness", "d_star": "scales.gap", "count": "scales.count",
+            "face": "scales.face", "thickness": "scales.thickness", "gap": "scales.gap",
+            "contact_modulus": "scales.contact_modulus",
+            "curvature_star": "imperfection.curvature_star",
+            "membrane_thickness": "membrane.thickness", "membrane_modulus": "membrane.modulus"}
+#: applied after the others: they scale with the membrane length, which may vary too
+_NORMALISED = ("t_star", "d_star")
+_FACES = ("top", "bottom", "both")
+WHOLE_PARAMETERS = ("count", "mesh.elements_per_segment", "scales.count")
+#: the most designs a sweep may hold
+MAX_POINTS = 1_000_000
+
+
+def _target(name: str) -> str:
+    return _TARGETS.get(name, name)
+
+
+def _checked(name: str, value):
+    """A value of parameter ``name``, its type checked (whole numbers may be written 3.0)."""
+    if name in ("face", "scales.face"):
+        if value not in _FACES:
+            raise SweepError(f"[vary] `{name}` = {value!r}: use one of {', '.join(_FACES)}")
+        return value
+    if name in _TARGETS or name in WHOLE_PARAMETERS:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise SweepError(f"[vary] `{name}` = {value!r}: give a number")
+        if not math.isfinite(value):
+            raise SweepError(f"[vary] `{name}` = {value!r}: give finite numbers")
+        if name in WHOLE_PARAMETERS:
+            if value != int(value):
+                raise SweepError(f"[vary] `{name}` = {value!r}: give a whole number")
+            return int(value)
+    return value
+
 
 def _applier(name: str) -> Callable[[dict, Any], None]:
     if name in PARAMETERS:
@@ -132,7 +167,7 @@ def _values(name: str, raw: Any) -> list:
                 raise SweepError(f"[vary] `{name}` = {value!r}: give finite numbers")
             if isinstance(value, list | dict):
                 raise SweepError(f"[vary] `{name}`: a list of plain values, not {value!r}")
-        return list(raw)
+        return [_checked(name, v) for v in raw]
     if isinstance(raw, dict):
         try:
             spec = _Range.model_validate(raw)
@@ -150,14 +185,14 @@ def _values(name: str, raw: Any) -> list:
             if spec.stop < spec.start:
                 raise SweepError(f"[vary] `{name}`: `to` = {spec.stop:g} lies below `from` = "
                                  f"{spec.start:g}; the range is empty")
-            return list(range(int(spec.start), int(spec.stop) + 1))
+            return [_checked(name, v) for v in range(int(spec.start), int(spec.stop) + 1)]
         if spec.log:
             if spec.start <= 0 or spec.stop <= 0:
                 raise SweepError(f"[vary] `{name}`: a log range needs positive `from` and `to`")
             values = np.geomspace(spec.start, spec.stop, spec.num)
         else:
             values = np.linspace(spec.start, spec.stop, spec.num)
-        return [float(v) for v in values]
+        return [_checked(name, float(v)) for v in values]
     raise SweepError(f"[vary] `{name}` = {raw!r}: give a list of values or a range "
                      "{from = .., to = .., num = ..}")
 
@@ -244,12 +279,13 @@ class SweepSpec:
         data = copy.deepcopy(self.base)
         label = ", ".join(f"{k}={_label(v)}" for k, v in params.items())
         data["name"] = f"{self.name}: {label}" if label else self.name
-        for name, value in params.items():
-            _applier(name)(data, value)
+        for name in sorted(params, key=lambda n: n in _NORMALISED):  # t*, d* last
+            _applier(name)(data, params[name])
         try:
             design = design_from_dict(data, source=label or "design")
         except DesignError as exc:
-            text = json.dumps({"params": params, "base": self.base}, sort_keys=True, default=str)
+            text = json.dumps({"params": params, "base": self.base,
+                               "study": self.study.to_dict()}, sort_keys=True, default=str)
             return Point(dict(params), None, str(exc), "invalid-" + hashlib.sha256(
                 text.encode()).hexdigest()[:8])
         return Point(dict(params), design, None, design_id(design, self.study))
@@ -286,6 +322,7 @@ def sweep_from_dict(data: dict, source: str = "sweep", root: Path | None = None)
     vary = data["vary"]
     if not isinstance(vary, dict) or not vary:
         raise SweepError(f"{source}: [vary] must name at least one parameter")
+    vary = _flatten(vary)
     axes = []
     zips = vary.get("zip", [])
     for key, raw in vary.items():
@@ -307,6 +344,16 @@ def sweep_from_dict(data: dict, source: str = "sweep", root: Path | None = None)
     seen = [n for names, _ in axes for n in names]
     if len(seen) != len(set(seen)):
         raise SweepError(f"{source}: a parameter is varied twice ({seen})")
+    fields = {}
+    for name in seen:
+        other = fields.setdefault(_target(name), name)
+        if other != name:
+            raise SweepError(f"{source}: `{other}` and `{name}` both set `{_target(name)}`; "
+                             "vary one of them")
+    size = math.prod(len(values) for _, values in axes)
+    if size > MAX_POINTS:
+        raise SweepError(f"{source}: the grid holds {size:,} designs, more than "
+                         f"{MAX_POINTS:,}; split the sweep")
     if not isinstance(data["study"], dict):
         raise SweepError(f"{source}: [study] must be a table")
     try:
@@ -319,11 +366,31 @@ def sweep_from_dict(data: dict, source: str = "sweep", root: Path | None = None)
     if not isinstance(name, str):
         raise SweepError(f"{source}: `name` must be a string")
     spec = SweepSpec(base=base, axes=tuple(axes), study=study, name=name)
-    # a parameter that cannot touch the base (t_star without scales) fails here, not later
-    first = {names[0]: values[0][0] for names, values in spec.axes}
-    for key, value in first.items():
-        _applier(key)(copy.deepcopy(base), value)
+    # a value that cannot touch the base (t_star without scales, a text for a length)
+    # fails here, before anything runs
+    for names, values in spec.axes:
+        for combo in values:
+            for key, value in zip(names, combo, strict=True):
+                try:
+                    _applier(key)(copy.deepcopy(base), value)
+                except TypeError as exc:
+                    raise SweepError(f"{source}: [vary] `{key}` = {value!r}: {exc}") from None
     return spec
+
+
+def _flatten(vary: dict) -> dict:
+    """``[vary]`` with TOML's nested tables (``mesh.elements_per_segment = [...]`` reads as
+    ``{"mesh": {"elements_per_segment": [...]}}``) as dotted names; a range table
+    ``{from, to, num, log}`` and ``zip`` stay as they are."""
+    out = {}
+    for key, raw in vary.items():
+        if key != "zip" and isinstance(raw, dict) and key in _DESIGN_TABLES and not (
+                set(raw) & {"from", "to", "num", "log"}):
+            for sub, value in raw.items():
+                out[f"{key}.{sub}"] = value
+        else:
+            out[key] = raw
+    return out
 
 
 def load_sweep(path: str | Path) -> SweepSpec:

@@ -202,16 +202,27 @@ def open_store(path: str | Path, create: bool = False) -> Store:
     path = Path(path)
     if path.is_dir():
         raise StoreError(f"{path}: is a folder; a store is one file (e.g. {path}/sweep.sqlite)")
+    fresh = not path.exists() or path.stat().st_size == 0
     if not path.exists():
         if not create:
             raise StoreError(f"{path}: no such store")
-        if not path.parent.exists():
-            path.parent.mkdir(parents=True, exist_ok=True)
+        parent = path.parent
+        if parent.exists() and not parent.is_dir():
+            raise StoreError(f"{path}: {parent} is a file, not a folder")
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise StoreError(f"{path}: cannot create its folder ({exc.strerror})") from None
     try:
         db = sqlite3.connect(path, timeout=30.0)
-        db.execute("PRAGMA journal_mode=WAL")
-        db.execute("PRAGMA synchronous=NORMAL")
-        if create:
+        known = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        if not fresh and "meta" not in known:
+            db.close()
+            raise StoreError(f"{path}: not a scaledskin store (an SQLite file with other "
+                             "tables); give another path")
+        if create:  # the writer: a write-ahead log lets readers read while it writes
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute("PRAGMA synchronous=NORMAL")
             with db:
                 db.executescript(_SCHEMA)
                 db.execute("INSERT OR IGNORE INTO meta VALUES ('schema', ?)", (SCHEMA_VERSION,))

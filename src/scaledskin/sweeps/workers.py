@@ -8,11 +8,11 @@ pure function (:func:`.record.compute`), so they give the same rows.
 - :class:`LocalPool`: ``spawn``-ed worker processes (no inherited file handles or locks; the
   compiled kernels load from numba's disk cache). A worker exits on its own when the sweep's
   process dies (SIGKILL included), so no orphan keeps computing. A worker that dies (out of
-  memory, a crash) breaks the pool: the designs in flight are resubmitted to a fresh pool,
-  and one that breaks it twice is recorded as ``crashed``.
+  memory, a crash) breaks the pool: the designs in flight are run again on a fresh pool, one
+  at a time, and the one whose worker dies alone is recorded as ``crashed``.
 - :class:`DaskCluster`: a running ``dask.distributed`` scheduler (``tcp://HOST:PORT``); its
-  workers need scaledskin installed. A design whose worker dies repeatedly
-  (``KilledWorker``) is recorded as ``crashed``.
+  workers need scaledskin installed. A design whose workers die repeatedly (``KilledWorker``)
+  is recorded as ``crashed``; a lost cluster stops the sweep (what finished is stored).
 """
 
 from __future__ import annotations
@@ -76,11 +76,14 @@ def _watch_parent(parent: int) -> None:
 
 
 class LocalPool:
-    """``workers`` spawned processes; at most ``2 * workers`` designs in flight."""
+    """``workers`` spawned processes; at most ``2 * workers`` designs in flight.
+    ``function`` computes one task (default :func:`.record.compute`; a module-level
+    function, as the workers import it)."""
 
-    def __init__(self, workers: int):
+    def __init__(self, workers: int, function=compute):
         self.workers = workers
         self.running = 0
+        self._function = function
         self._pool = self._new_pool()
 
     def _new_pool(self) -> ProcessPoolExecutor:
@@ -90,35 +93,44 @@ class LocalPool:
 
     def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
         pending = list(tasks)[::-1]  # pop() from the end keeps the grid's order
+        suspects: list[Task] = []  # in flight when a worker died
         in_flight: dict = {}
-        breaks: dict[str, int] = {}
+        alone = False  # the one design in flight is a suspect, run by itself
         window = 2 * self.workers
-        while pending or in_flight:
-            while pending and len(in_flight) < window:
-                task = pending.pop()
-                in_flight[self._pool.submit(compute, task)] = task
+        while pending or suspects or in_flight:
+            if suspects:
+                if not in_flight:  # one at a time, so that the killer is known
+                    task = suspects.pop()
+                    in_flight[self._pool.submit(self._function, task)] = task
+                    alone = True
+            else:
+                while pending and len(in_flight) < window:
+                    task = pending.pop()
+                    in_flight[self._pool.submit(self._function, task)] = task
             self.running = min(len(in_flight), self.workers)
             done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
-            broken = False
+            broken = []
             for future in done:
                 task = in_flight.pop(future)
                 try:
                     yield future.result()
                 except BrokenProcessPool:
-                    broken = True
-                    breaks[task.id] = breaks.get(task.id, 0) + 1
-                    if breaks[task.id] >= 2:
-                        yield _crashed(task, "the worker process died twice on this design "
-                                             "(out of memory, or a crash)")
-                    else:
-                        pending.append(task)
-            if broken:
-                for future, task in in_flight.items():  # all of them died with the pool
-                    future.cancel()
-                    pending.append(task)
-                in_flight.clear()
-                self._pool.shutdown(wait=False, cancel_futures=True)
-                self._pool = self._new_pool()
+                    broken.append(task)
+            if not broken:
+                alone = False
+                continue
+            for future, task in in_flight.items():  # they died with the pool
+                future.cancel()
+                broken.append(task)
+            in_flight.clear()
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = self._new_pool()
+            if alone:
+                yield _crashed(broken[0], "the worker process died on this design, run "
+                                          "alone (out of memory, or a crash)")
+            else:
+                suspects.extend(broken)
+            alone = False
         self.running = 0
 
     def close(self) -> None:
@@ -135,18 +147,27 @@ class DaskCluster:
             raise RuntimeError("--scheduler needs dask.distributed: "
                                "pip install 'scaledskin[sweep]'") from None
         self.running = 0
+        self._cores = None
         try:
             self._client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
-        except OSError as exc:
+        except (OSError, ValueError, TypeError) as exc:
             raise RuntimeError(f"cannot reach the Dask scheduler at {address} ({exc})") from None
 
     @property
     def cores(self) -> int:
-        return sum(w.get("nthreads", 1) for w in
-                   self._client.scheduler_info()["workers"].values()) or 1
+        """Threads of the cluster's workers (at least 1)."""
+        if self._cores is None:
+            try:
+                workers = self._client.scheduler_info().get("workers", {})
+                self._cores = sum(w.get("nthreads", 1) for w in workers.values()) or 1
+            except (OSError, KeyError):
+                self._cores = 1
+        return self._cores
 
     def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
         from distributed import as_completed
+        from distributed.client import FutureCancelledError
+        from distributed.scheduler import KilledWorker
 
         tasks = list(tasks)
         futures = {self._client.submit(compute, task, key=f"scaledskin-{task.id}", pure=False,
@@ -157,10 +178,14 @@ class DaskCluster:
             self.running = min(remaining, self.cores)
             task = futures[future]
             try:
-                yield future.result()
-            except Exception as exc:  # noqa: BLE001 - KilledWorker and the like
-                yield _crashed(task, f"the Dask worker failed on this design: {exc!r}")
+                record = future.result()
+            except KilledWorker as exc:
+                record = _crashed(task, f"the Dask workers died on this design: {exc}")
+            except (FutureCancelledError, OSError) as exc:
+                raise RuntimeError(f"lost the Dask cluster ({type(exc).__name__}); the "
+                                   "finished designs are stored: run the sweep again") from None
             future.release()
+            yield record
         self.running = 0
 
     def close(self) -> None:
