@@ -30,6 +30,7 @@ __all__ = [
     "Design",
     "DesignError",
     "Imperfection",
+    "Limits",
     "Membrane",
     "Mesh",
     "ScaleGroup",
@@ -54,7 +55,9 @@ FiniteFloat = Annotated[float, _Number, Field(allow_inf_nan=False, strict=True)]
 
 
 class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=False)
+    # infinity (a limit switched off) is written "Infinity" in JSON, and read back
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=False,
+                              ser_json_inf_nan="constants")
 
 
 class Membrane(_Frozen):
@@ -202,6 +205,30 @@ class Bond(_Frozen):
         return self.thickness or 0.5 * membrane.thickness
 
 
+#: a limit: a positive number, or ``inf`` for none
+_Limit = Annotated[float, _Number, Field(gt=0, strict=True)]
+
+
+class Limits(_Frozen):
+    """Where the model stops being trusted: a landscape's probe that would carry the strip
+    past one of these before the mirrored mode I is *jammed* (the design locks), at the
+    first state beyond it. ``inf`` switches a limit off.
+
+    ``membrane_strain``: the largest axial strain of a free membrane element,
+    ``|l / l0 - 1|``. The membrane is linear elastic; an elastomer such as the paper's
+    polyurethane is far from linear beyond some 20 % (and the bonds of its scales fail
+    before it tears). ``bond_stress_star``: the largest contact force on a scale per bonded
+    area, ``F_ct / (L w)``, over the membrane's modulus: the stress with which a contact
+    pulls a scale off its bond. 0.2 of the paper's 4.5 MPa is 0.9 MPa, the order of a
+    cyanoacrylate bond's strength on polyurethane (the experiment's jammed designs failed by
+    delamination). ``docs/validation.md`` shows how each paper design's verdict depends on
+    both values.
+    """
+
+    membrane_strain: _Limit = 0.2
+    bond_stress_star: _Limit = 0.2
+
+
 class Design(_Frozen):
     """A complete design: what the studies take as input, and carry in their results."""
 
@@ -211,6 +238,7 @@ class Design(_Frozen):
     mesh: Mesh = Mesh()
     contact: Contact = Contact()
     bond: Bond | None = None
+    limits: Limits = Limits()
     name: str | None = None
 
     @field_validator("scales", mode="before")

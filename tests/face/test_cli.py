@@ -318,7 +318,7 @@ def test_landscape_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch
     def stopping(*args, **kwargs):
         result = real(*args, **kwargs)
         return dataclasses.replace(result, status=status, jammed=True,
-                                   message="probe force beyond the jam limit")
+                                   message="membrane strain beyond its limit")
 
     monkeypatch.setattr(study, "landscape", stopping)
     out = tmp_path / "o"
@@ -326,28 +326,31 @@ def test_landscape_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch
                                     "--quiet"], catch_exceptions=False)
     assert run.exit_code == 1
     assert run.stdout.startswith(f"{status} (jammed): modes ")
-    assert (f"landscape stopped early ({status}): probe force beyond the jam limit"
+    assert (f"landscape stopped early ({status}): membrane strain beyond its limit"
             in run.stderr)
     summary = json.loads((out / "modes.json").read_text(encoding="utf-8"))
     assert summary["status"] == str(status) and summary["jammed"] is True
     assert (out / "landscape.csv").is_file() and (out / "landscape.png").is_file()
 
 
-def test_landscape_whose_probe_jams_writes_its_files_and_exits_1(tmp_path, monkeypatch):
-    """A real jam: with the jam limit lowered to |F_T*| = 5 the bare strip's probe stops a
-    step or two either side of mode I."""
-    import scaledskin.studies.landscape as study
-
-    monkeypatch.setattr(study, "JAM_FORCE_STAR", 5.0)
+def test_landscape_whose_probe_jams_writes_its_files_and_exits_1(tmp_path):
+    """A real jam: with the membrane strain limit lowered to 0.4 % the bare strip's probe
+    (0.56 % at its first step across) stops at the first state beyond it."""
+    design = tmp_path / "strict.toml"
+    design.write_text(STRIP.read_text(encoding="utf-8")
+                      + "\n[limits]\nmembrane_strain = 0.004\n", encoding="utf-8")
     out = tmp_path / "o"
-    run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(out), "--steps", "16",
+    run = CliRunner().invoke(main, ["landscape", str(design), "--out", str(out), "--steps", "16",
                                     "--quiet"], catch_exceptions=False)
     assert run.exit_code == 1, run.output
     status = run.stdout.split(" ", 1)[0]
-    assert status != "converged" and "(jammed)" in run.stdout
+    assert status == "jammed" and "(jammed)" in run.stdout
     assert run.stderr.startswith(f"scaledskin: landscape stopped early ({status}): ")
     summary = json.loads((out / "modes.json").read_text(encoding="utf-8"))
     assert summary["jammed"] is True and summary["status"] == status
+    jam = summary["jam"]
+    assert jam["limit"] == "membrane_strain" and jam["value"] > 0.004
+    assert set(jam) == {"limit", "value", "delta_T_star", "F_T_star", "U_star"}
     _, rows = read_csv(out / "landscape.csv")
     assert rows and all(len(row) == 5 for row in rows)
     assert (out / "landscape.png").read_bytes()[:8] == PNG_MAGIC

@@ -208,6 +208,9 @@ def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
         "status": str(result.status),
         "message": result.message,
         "jammed": result.jammed,
+        "jam": result.jam,
+        "reached_mirror": result.reached_mirror,
+        "mode_ii": result.mode_ii_verdict,
         "bifurcations": [{"delta_T_star": b} for b in result.bifurcations],
         "modes": [m.to_dict() for m in result.modes],
     }

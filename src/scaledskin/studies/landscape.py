@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .._version import __version__
-from ..design import Contact, Design
+from ..design import Contact, Design, Limits
 from ..model.assembly import Model
 from ..model.energy import evaluate
 from ..model.probe import with_probe
@@ -34,7 +34,7 @@ from ..solve.path import follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyFailed
 from .compression import CompressionResult, compress, compression_problem
-from .observables import classify_mode
+from .observables import classify_mode, limit_values
 
 __all__ = ["LandscapeResult", "Mode", "landscape"]
 
@@ -42,9 +42,8 @@ __all__ = ["LandscapeResult", "Mode", "landscape"]
 PROBE_STIFFNESS = 1e5
 #: Newton iterations between the checks of how far the stability descent of a mode moved
 MODE_CHUNK = 2
-#: |F_T*| beyond which the probe is judged jammed (contact forces growing without bound)
-JAM_FORCE_STAR = 2e3
-#: default settings of the probe: a probe that keeps failing is jammed, so give up sooner
+#: default settings of the probe: fewer cuts and iterations than a compression's (a probe
+#: pushed against locked scales fails slowly)
 PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
@@ -107,6 +106,13 @@ class LandscapeResult:
     version: str = __version__
     #: the compression to ``delta_L*`` the probe started from (its own, coarse, steps)
     start: CompressionResult | None = field(default=None, repr=False)
+    #: where the probe jammed: ``limit`` (the name of the :class:`~scaledskin.design.Limits`
+    #: crossed), its ``value``, and ``delta_T_star``, ``F_T_star``, ``U_star`` of the first
+    #: state beyond it; None when it did not
+    jam: dict | None = None
+    #: whether the probe carried the strip to the mirrored mode I (False: it jammed, or
+    #: the solver failed on the way: see ``status``)
+    reached_mirror: bool = True
 
     @property
     def mode_ii(self) -> Mode | None:
@@ -118,17 +124,21 @@ class LandscapeResult:
     def mode_ii_barrier(self) -> float | None:
         """Mode II's stability margin in energy, ``U0`` units: the smaller barrier to its
         neighbouring modes when it is stable, -1 when it is unstable (or has no
-        neighbour), None when the landscape jammed or has no mode II."""
+        neighbour), None when the probe did not reach the mirrored mode I or there is no
+        mode II."""
         mode = self.mode_ii
-        if mode is None or self.jammed:
+        if mode is None or not self.reached_mirror:
             return None
         return min(mode.barriers.values()) if mode.stable and mode.barriers else -1.0
 
     @property
     def mode_ii_verdict(self) -> str:
-        """``jammed``, ``no II``, ``stable`` (a positive barrier) or ``unstable``."""
+        """``jammed``, ``failed`` (the solver stopped the probe before the mirrored mode I),
+        ``no II``, ``stable`` (a positive barrier) or ``unstable``."""
         if self.jammed:
             return "jammed"
+        if not self.reached_mirror:
+            return "failed"
         barrier = self.mode_ii_barrier
         if barrier is None:
             return "no II"
@@ -144,7 +154,8 @@ def bare_mode_energy(design: Design, end_shortening_star: float,
     """``U0``: the energy of the bare membrane's mode I at ``delta_L*``, the landscape's
     energy unit (force length). A pure function of the membrane, its imperfection and mesh,
     computed once per process for each and reused by every landscape on that membrane."""
-    bare = _bare(design).model_copy(update={"name": None, "contact": Contact()})
+    bare = _bare(design).model_copy(update={"name": None, "contact": Contact(),
+                                            "limits": Limits()})
     return _bare_mode_energy(bare.model_dump_json(), float(end_shortening_star), settings)
 
 
@@ -223,15 +234,25 @@ def _with_barriers(modes, t_star, u_star) -> list[Mode]:
     return out
 
 
-def _sweep(problem, q_start, start, stop, steps, settings, jam_force, progress=None):
+def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None):
+    """Follow the probe from ``start`` to ``stop`` (mid-point heights, length); the path
+    ends ``jammed`` at the first state beyond one of the design's limits, and ``crossed``
+    (the sweep's second value) says which: ``(name, value)``."""
     targets = np.linspace(start, stop, steps + 1)
-    n = len(q_start) - 1
+    limits = model.design.limits.model_dump()
+    crossed: list[tuple[str, float]] = []
 
     def jammed(point):
-        return Status.JAMMED if abs(point.evaluation.gradient[n]) > jam_force else None
+        values = limit_values(model, point.q, point.evaluation)
+        for name, limit in limits.items():
+            if values[name] > limit:
+                crossed.append((name, values[name]))
+                return Status.JAMMED
+        return None
 
     tick = (lambda k: progress(1)) if progress is not None else None
-    return follow_path(problem, q_start, targets, settings, progress=tick, stop=jammed)
+    path = follow_path(problem, q_start, targets, settings, progress=tick, stop=jammed)
+    return path, (crossed[0] if crossed else None)
 
 
 def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
@@ -274,14 +295,12 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     y0 = model.midpoint.position(model.q_ref)[1]
     t0 = float(start.mid_deflection[-1])
     q0 = np.append(start.states[-1], y0 + t0)
-    jam_force = JAM_FORCE_STAR * design.membrane.bending_stiffness / length**2
-    across = _sweep(problem, q0, y0 + t0, y0 - reach * t0,
-                    int(steps * (1 + reach) / (2 * reach)), settings, jam_force, progress)
-    outward = _sweep(problem, q0, y0 + t0, y0 + reach * t0,
-                     max(4, int(steps * (reach - 1) / (2 * reach))), settings, jam_force,
-                     progress)
+    across, crossed = _sweep(problem, model, q0, y0 + t0, y0 - reach * t0,
+                             int(steps * (1 + reach) / (2 * reach)), settings, progress)
+    outward, _ = _sweep(problem, model, q0, y0 + t0, y0 + reach * t0,
+                        max(4, int(steps * (reach - 1) / (2 * reach))), settings, progress)
     result = _assemble(design, model, start, u0, across, outward, y0, settings,
-                       end_shortening_star)
+                       end_shortening_star, crossed)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result
@@ -297,7 +316,7 @@ def _unprobed(design, start, settings, star) -> LandscapeResult:
         branch=np.zeros(0, dtype=int), states=(), contacts=(), modes=(), bifurcations=(),
         jammed=False, status=start.status,
         message=f"start compression to delta_L* = {star:g}: {start.message}",
-        U0=float("nan"), settings=settings, start=start)
+        U0=float("nan"), settings=settings, start=start, reached_mirror=False)
 
 
 def _status(across, outward, past_mirror: bool) -> Status:
@@ -314,7 +333,7 @@ def _status(across, outward, past_mirror: bool) -> Status:
     return Status.CONVERGED
 
 
-def _assemble(design, model, start, u0, across, outward, y0, settings, star):
+def _assemble(design, model, start, u0, across, outward, y0, settings, star, crossed):
     membrane = design.membrane
     n = model.n_dof
     points = list(reversed(outward.points[1:])) + list(across.points)
@@ -333,7 +352,17 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
     reached = (across.points[-1].t - y0) / membrane.length if across.points else 0.0
     start_star = (start.mid_deflection[-1]) / membrane.length
     past_mirror = reached * np.sign(start_star) <= -abs(start_star)
-    jammed = across.status is not Status.CONVERGED and not past_mirror
+    jammed = across.status is Status.JAMMED and not past_mirror
+    jam = None
+    if jammed and crossed is not None:  # the state beyond the limit ended the sweep
+        last = across.points[-1]
+        jam = {"limit": crossed[0], "value": float(crossed[1]),
+               "delta_T_star": float((model.midpoint.heights(last.q[None, :n])[0] - y0)
+                                     / membrane.length),
+               "F_T_star": float(last.evaluation.gradient[n] * membrane.length**2
+                                 / membrane.bending_stiffness),
+               "U_star": float((last.evaluation.membrane_energy
+                                + last.evaluation.contact_energy) / u0)}
     modes = _find_modes(model, t_star, f_star, u_star, states, settings)
     bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
@@ -347,5 +376,5 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star):
         branch=branch[order], states=states,
         contacts=tuple(points[i].evaluation.contacts for i in order), modes=tuple(modes),
         bifurcations=bifurcations, jammed=jammed, status=status, message=message, U0=u0,
-        settings=settings, start=start,
+        settings=settings, start=start, jam=jam, reached_mirror=bool(past_mirror),
     )

@@ -11,12 +11,38 @@ from ..model.assembly import Model
 from ..model.energy import element_coordinates
 
 __all__ = ["adjacent_pairs", "classify_mode", "closed_gaps", "curvature_profile",
-           "hinge_curvatures"]
+           "hinge_curvatures", "limit_values"]
 
 
 def _deflection(model: Model, q: np.ndarray) -> np.ndarray:
     """Transverse displacement of every membrane node, length."""
     return model.node_positions(q)[:, 1] - model.node_positions(model.q_ref)[:, 1]
+
+
+def limit_values(model: Model, q: np.ndarray, evaluation) -> dict[str, float]:
+    """What the design's :class:`~scaledskin.design.Limits` bound, at one state.
+
+    ``membrane_strain``: the largest axial strain ``|l / l0 - 1|`` of the membrane's beam
+    elements (``l`` the current chord). ``bond_stress_star``: the largest contact force on
+    a scale per bonded area, ``F_ct / (L w)`` (``L`` the penetrated scale's length, ``w``
+    the width), over the membrane's modulus; 0 without contact. ``evaluation`` is the
+    state's :class:`~scaledskin.model.energy.Evaluation` (its contact records).
+    """
+    ends = element_coordinates(model, q[:model.n_dof])
+    chord = np.hypot(ends[:, 3] - ends[:, 0], ends[:, 4] - ends[:, 1])
+    strain = float(np.max(np.abs(chord / model.l0 - 1.0))) if len(chord) else 0.0
+    stress = 0.0
+    table = evaluation.contact_table
+    if table is not None and table.n_records:
+        packed = model.contact.packed
+        first = packed.body_first_poly
+        ints, floats = table.ints, table.floats
+        into_b = ints[:, 5] == 1
+        pen = np.where(into_b, first[ints[:, 2]] + ints[:, 4], first[ints[:, 1]] + ints[:, 3])
+        membrane = model.design.membrane
+        stress = float(np.max(floats[:, 1] / (packed.poly_length[pen] * membrane.width))
+                       / membrane.modulus)
+    return {"membrane_strain": strain, "bond_stress_star": stress}
 
 
 def classify_mode(model: Model, q: np.ndarray) -> str | None:
