@@ -22,6 +22,7 @@ import functools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .._version import __version__
 from ..design import Contact, Design, Limits
@@ -74,12 +75,15 @@ class Mode:
     stable_from_slope: bool
     lowest_eigenvalue: float
     barriers: dict = field(default_factory=dict)
+    #: True when ``delta_T_star`` and ``U_star`` are those of the equilibrium itself (Newton
+    #: on the free system from the probe state), False when interpolated between states
+    refined: bool = False
 
     def to_dict(self) -> dict:
         return {"kind": self.kind, "delta_T_star": self.delta_T_star, "U_star": self.U_star,
                 "stable": self.stable, "stable_from_slope": self.stable_from_slope,
                 "lowest_eigenvalue_scaled": self.lowest_eigenvalue,
-                "barriers": self.barriers}
+                "barriers": self.barriers, "refined": self.refined}
 
 
 @dataclass(frozen=True)
@@ -205,30 +209,103 @@ def _mode_at(model, problem, q: np.ndarray, settings: SolverSettings) -> tuple[b
     return stable, linalg.lowest_mode(linalg.scaled(ev.tangent, s))[0]
 
 
-def _find_modes(model, t_star, f_star, u_star, states, settings) -> list[Mode]:
+def _refine(model, probe, lower, upper, settings: SolverSettings):
+    """The equilibrium of the free system between two probe states whose probe forces have
+    opposite signs: the probe position where the probe force vanishes (Brent's method on
+    the probe's own equilibrium path; each trial is one Newton solve of the probed model
+    from the nearer state), which makes the probed equilibrium a free one, a minimum or a
+    saddle alike. Returns the state (with the probe DOF) and its strip energy (force
+    length), or None where the force does not vanish continuously between the two (a
+    branch switch, a solver failure)."""
+    n = model.n_dof
+    ends = {float(lower[n]): lower, float(upper[n]): upper}
+
+    def force(t):
+        start = min(ends.items(), key=lambda item: abs(item[0] - t))[1]
+        result = newton(probe, probe.prescribe(start, t), settings)
+        if not (result.converged and result.finite):
+            raise _NoRoot
+        ends[t] = result.q
+        return float(result.evaluation.gradient[n]), result
+
+    scale = model.design.membrane.bending_stiffness / model.design.membrane.length**2
+    cache = {}
+
+    def g(t):
+        f, result = force(t)
+        cache[t] = result
+        return f
+
+    try:
+        a, b = sorted(ends)
+        fa, fb = g(a), g(b)
+        if fa == 0.0 or fb == 0.0:
+            t = a if fa == 0.0 else b
+        else:
+            if fa * fb > 0.0:
+                return None
+            t = brentq(g, a, b, xtol=1e-12 * model.design.membrane.length, rtol=1e-12,
+                       maxiter=60)
+        result = cache[t] if t in cache else force(t)[1]
+    except (_NoRoot, ValueError, RuntimeError):
+        return None
+    if abs(result.evaluation.gradient[n]) > 1e-6 * scale:  # a jump, not a zero
+        return None
+    ev = result.evaluation
+    return result.q, float(ev.membrane_energy + ev.contact_energy)
+
+
+class _NoRoot(Exception):
+    """A probe solve failed while refining a mode."""
+
+
+def _find_modes(model, probe, t_star, f_star, u_star, states, settings, u0) -> list[Mode]:
+    """The zeros of ``F_T*`` along the probe path, each refined as an equilibrium of the free
+    system (:func:`_refine`): its ``delta_T*`` and ``U*`` are the equilibrium's, not an
+    interpolation between probe states, so they do not depend on the probe's steps. A zero
+    that does not refine (a jump of the path) keeps the interpolated values."""
     modes = []
     free_problem = compression_problem(model)  # the strip without the probe
+    y0 = model.midpoint.position(model.q_ref)[1]
+    length = model.design.membrane.length
+    n = model.n_dof
     a, b = f_star[:-1], f_star[1:]
     for i in np.flatnonzero(((a < 0) & (b >= 0)) | ((a > 0) & (b <= 0))):
         w = f_star[i] / (f_star[i] - f_star[i + 1])
         slope = (f_star[i + 1] - f_star[i]) / (t_star[i + 1] - t_star[i])
-        q_mode = states[i if w < 0.5 else i + 1][:model.n_dof]
+        refined = _refine(model, probe, states[i], states[i + 1], settings)
+        if refined is not None:
+            q_eq, energy = refined
+            at = float((model.midpoint.heights(q_eq[None, :n])[0] - y0) / length)
+            u_mode, q_mode = energy / u0, q_eq[:n]
+        else:
+            at = float(t_star[i] + w * (t_star[i + 1] - t_star[i]))
+            u_mode = float(u_star[i] + w * (u_star[i + 1] - u_star[i]))
+            q_mode = states[i if w < 0.5 else i + 1][:n]
         stable, lowest = _mode_at(model, free_problem, q_mode, settings)
-        modes.append(Mode(classify_mode(model, q_mode), float(t_star[i] + w * (t_star[i + 1]
-                          - t_star[i])), float(u_star[i] + w * (u_star[i + 1] - u_star[i])),
-                          stable, bool(slope > 0), lowest))
+        modes.append(Mode(classify_mode(model, q_mode), at, float(u_mode), stable,
+                          bool(slope > 0), lowest, refined=refined is not None))
     return _with_barriers(modes, t_star, u_star)
 
 
 def _with_barriers(modes, t_star, u_star) -> list[Mode]:
+    """Each mode's barrier to each neighbouring mode, ``U0`` units. Where the neighbour is
+    a refined unstable equilibrium (a saddle of the free system, the top of the pass) the
+    barrier is the difference of the two equilibria's energies, which no probe step
+    changes; otherwise (a neighbour that is stable, or not refined) it is the highest
+    probe state between them. An unstable mode has none (it is a top, not a well)."""
     out = []
     for k, mode in enumerate(modes):
         barriers = {}
         for side, other in (("left", k - 1), ("right", k + 1)):
-            if 0 <= other < len(modes):
-                lo, hi = sorted((mode.delta_T_star, modes[other].delta_T_star))
-                between = u_star[(t_star >= lo) & (t_star <= hi)]
-                peak = max(between.max(initial=-np.inf), modes[other].U_star)
+            if mode.stable and 0 <= other < len(modes):  # a saddle is a top, not a well
+                neighbour = modes[other]
+                if mode.refined and neighbour.refined and not neighbour.stable:
+                    peak = neighbour.U_star
+                else:
+                    lo, hi = sorted((mode.delta_T_star, neighbour.delta_T_star))
+                    between = u_star[(t_star >= lo) & (t_star <= hi)]
+                    peak = max(between.max(initial=-np.inf), neighbour.U_star)
                 barriers[side] = float(peak - mode.U_star)
         out.append(replace(mode, barriers=barriers))
     return out
@@ -299,7 +376,7 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
                              int(steps * (1 + reach) / (2 * reach)), settings, progress)
     outward, _ = _sweep(problem, model, q0, y0 + t0, y0 + reach * t0,
                         max(4, int(steps * (reach - 1) / (2 * reach))), settings, progress)
-    result = _assemble(design, model, start, u0, across, outward, y0, settings,
+    result = _assemble(design, model, problem, start, u0, across, outward, y0, settings,
                        end_shortening_star, crossed)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
@@ -333,7 +410,7 @@ def _status(across, outward, past_mirror: bool) -> Status:
     return Status.CONVERGED
 
 
-def _assemble(design, model, start, u0, across, outward, y0, settings, star, crossed):
+def _assemble(design, model, probe, start, u0, across, outward, y0, settings, star, crossed):
     membrane = design.membrane
     n = model.n_dof
     points = list(reversed(outward.points[1:])) + list(across.points)
@@ -363,7 +440,7 @@ def _assemble(design, model, start, u0, across, outward, y0, settings, star, cro
                                  / membrane.bending_stiffness),
                "U_star": float((last.evaluation.membrane_energy
                                 + last.evaluation.contact_energy) / u0)}
-    modes = _find_modes(model, t_star, f_star, u_star, states, settings)
+    modes = _find_modes(model, probe, t_star, f_star, u_star, states, settings, u0)
     bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
     status = _status(across, outward, past_mirror)
