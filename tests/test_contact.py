@@ -208,7 +208,7 @@ def test_deep_crossing_and_none_overlaps():
     assert ct.classify_overlap(big, small)[0] == "deep"
     assert {c.kind for c in ct.find_contacts(big, small)} == {"deep"}
     bar_x, bar_y = rect(3.0, 0.4, (1.5, 0.2)), rect(0.4, 3.0, (0.2, 1.5))
-    assert ct.find_contacts(bar_x, bar_y) == []
+    assert [c.kind for c in ct.find_contacts(bar_x, bar_y)] == ["crossing"]
     assert ct.classify_overlap(bar_x, bar_y)[0] == "crossing"
     assert ct.classify_overlap(big, big + [2.0, 0.0])[0] == "none"  # edges touch only
 
@@ -437,3 +437,46 @@ def test_onset_of_contact_is_continuous():
         assert c.force == pytest.approx(k0 * depth * d_r, rel=1e-2)
         assert energy == pytest.approx(0.5 * k0 * (depth * d_r) ** 2, rel=1e-2)
         assert np.hypot(*grad[:2]) == pytest.approx(c.force, rel=1e-12)
+
+
+def _separating_axis_overlap(p, r):
+    """The smallest overlap of two convex polygons' projections over their edge normals,
+    and that normal (the separating axis theorem; independent of the module's code)."""
+    best = (np.inf, None)
+    for poly in (p, r):
+        for i in range(len(poly)):
+            edge = poly[(i + 1) % len(poly)] - poly[i]
+            axis = np.array([-edge[1], edge[0]]) / np.hypot(*edge)
+            a, b = p @ axis, r @ axis
+            overlap = min(a.max() - b.min(), b.max() - a.min())
+            best = min(best, (overlap, tuple(axis)), key=lambda x: x[0])
+    return best
+
+
+def test_a_crossing_without_penetrating_vertices_is_pushed_apart():
+    """Two bars crossing edge through edge, no vertex of either inside the other (the case
+    the vertex test misses): clipping finds the overlap, and one record of the separating
+    axis test pushes them apart by the shortest way out, along the normal of that axis."""
+    bar = rect(3.0, 0.4, (1.5, 0.2))  # 3 x 0.4, centred on its reference point
+    q = np.array([0.0, 0.0, 0.0, 0.05, 0.02, np.pi / 2 + 0.1])  # crossing, tilted, offset
+    upright = ct.polygons_at(q[3:], [bar])[0]
+    for verts, poly in ((bar, upright), (upright, bar)):  # no vertex strictly inside
+        assert len(ct._penetrations(verts, poly)[0]) == 0
+    kind, overlap = ct.classify_overlap(bar, upright)
+    assert kind == "crossing" and ct.polygon_area(overlap) > 0.1
+    energy, grad, hess, contacts = pair(q, [bar], [bar], [3.0], [3.0])
+    (record,) = contacts
+    depth, axis = _separating_axis_overlap(bar, upright)
+    assert record.kind == "crossing" and record.delta == pytest.approx(depth, rel=1e-12)
+    assert abs(abs(record.normal @ np.array(axis)) - 1.0) < 1e-12
+    assert energy > 0.0
+    # the force on b points along the axis, the short way out; a gets the opposite force
+    force_on_b = -grad[3:5]
+    assert abs(force_on_b @ np.array(axis)) == pytest.approx(np.hypot(*force_on_b), rel=1e-9)
+    np.testing.assert_allclose(grad[:2] + grad[3:5], 0.0, atol=1e-9 * np.abs(grad).max())
+    # moving b the way the force points lowers the energy: a restoring force
+    step = 1e-4 * force_on_b / np.hypot(*force_on_b)
+    moved = pair(q + np.r_[0, 0, 0, step, 0], [bar], [bar], [3.0], [3.0])[0]
+    assert moved < energy
+    # and the derivatives are exact for this topology
+    fd_check(q, [bar], [bar], [3.0], [3.0], np.full(6, 1e-6))

@@ -345,3 +345,20 @@ def test_broad_phase_of_a_200_body_strip_is_linear():
     shuffled = np.random.default_rng(0).permutation(n)  # the sweep sorts: order is irrelevant
     assert ck.candidate_pairs(np.ascontiguousarray(boxes[shuffled])).tolist() == (
         brute_force_pairs(boxes[shuffled]))
+
+
+def test_a_crossing_bar_through_a_scale_matches_the_reference(top):
+    """Body 1's scale replaced by a bar 1 wide and 8 tall standing through the middle of
+    body 0's scale (7.75 x 2.5), slightly turned: edges cross edges, no vertex of either is
+    inside the other, and both codes push them apart with one "crossing" record."""
+    b0, b1 = top.rigid_bodies[0], top.rigid_bodies[1]
+    centre = top.q_ref[b0.dofs[:2]] + b0.polygons[0].mean(axis=0)  # body 0's scale centre
+    bar = np.array([[-0.5, -4.0], [0.5, -4.0], [0.5, 4.0], [-0.5, 4.0]])  # CCW
+    bar = bar + (centre - top.q_ref[b1.dofs[:2]])
+    bodies = tuple(dataclasses.replace(b, polygons=(bar,), scale_lengths=(8.0,))
+                   if b is b1 else b for b in top.bodies)
+    model = dataclasses.replace(top, bodies=bodies)
+    q = moved(model, b1=(0.2, 0.1, 0.05))
+    _, _, contacts = assert_matches_reference(model, q)
+    assert [c.record.kind for c in contacts] == ["crossing"]
+    assert contacts[0].record.delta > 0.0

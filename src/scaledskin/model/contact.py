@@ -20,9 +20,13 @@ Detection (SPEC section 2; paper: "Sutherland-Hodgman polygon clipping")
     the tip", as in the paper's figure 3(b). One penetrating vertex in a polygon pair is a
     ``"sharp"`` contact, two (a four-sided overlap) a ``"flat"`` contact, treated as two
     sharp ones; three or more is reported as ``"deep"`` (the scales have passed through
-    each other, still treated vertex by vertex). :func:`classify_overlap` clips the two
-    polygons (:func:`clip_polygon`) to decide whether they overlap at all and cross-checks
-    the kind; an overlap without any penetrating vertex (``"crossing"``) produces no force.
+    each other, still treated vertex by vertex). Two scales can also overlap edge through
+    edge with no vertex inside the other (``"crossing"``, which the vertex test misses):
+    then the pair gets one record from the separating axis test, the edge whose line the
+    other polygon reaches least deep past and that polygon's deepest vertex beyond it
+    (:func:`_crossing`), so the overlap is pushed apart along that edge's normal.
+    :func:`classify_overlap` clips the two polygons (Sutherland-Hodgman,
+    :func:`clip_polygon`) to decide whether they overlap at all, and gives the kind.
 
 Law (paper eq. 2), per penetrating vertex, ``L`` the length of the *penetrated* scale
     ``F = C1 L w E_ct (delta_p / L)**C2`` for ``delta_p >= delta_r = regularization * L``;
@@ -280,12 +284,41 @@ class _Hits(NamedTuple):
     kind: str
 
 
+def _crossing(poly_a: np.ndarray, poly_b: np.ndarray):
+    """The penetration of two convex polygons that overlap with no vertex of either inside
+    the other (edges crossing edges), as one vertex-to-edge record: over the edges of both
+    polygons, the one whose line the other polygon reaches least deep past (the separating
+    axis test's smallest overlap), with the other polygon's deepest vertex past it.
+
+    Returns ``(delta, into_b, vertex, edge, point, normal)``, or None when an edge line
+    separates the two (no overlap). Ties go to a's vertices into b, then the lowest index.
+    """
+    best = None
+    for into_b, verts, poly in ((True, poly_a, poly_b), (False, poly_b, poly_a)):
+        n = _inward_normals(poly)
+        dist = np.einsum("ijk,jk->ij", verts[:, None, :] - poly[None, :, :], n)
+        depth = dist.max(axis=0)  # per edge of poly: the deepest vertex past its line
+        if depth.min() <= 0.0:
+            return None
+        j = int(depth.argmin())
+        i = int(dist[:, j].argmax())
+        if best is None or depth[j] < best[0]:
+            best = (float(depth[j]), into_b, i, j, verts[i], n[j])
+    return best
+
+
 def _pair_hits(poly_a: np.ndarray, poly_b: np.ndarray) -> _Hits | None:
-    """Both directions of :func:`_penetrations`; None when nothing penetrates."""
+    """Both directions of :func:`_penetrations`, or the :func:`_crossing` record of an
+    overlap without a penetrating vertex; None when the two do not overlap."""
     ab, ba = _penetrations(poly_a, poly_b), _penetrations(poly_b, poly_a)
     k_ab, k = len(ab[0]), len(ab[0]) + len(ba[0])
     if k == 0:
-        return None
+        crossing = _crossing(poly_a, poly_b)
+        if crossing is None:
+            return None
+        delta, into_b, i, j, point, normal = crossing
+        return _Hits(np.array([into_b]), np.array([i]), np.array([j]), np.array([delta]),
+                     point[None, :], normal[None, :], "crossing")
     cat = [np.concatenate((x, y)) for x, y in zip(ab, ba, strict=True)]
     point = np.concatenate((poly_a[ab[0]], poly_b[ba[0]]))
     return _Hits(np.arange(k) < k_ab, cat[0], cat[1], cat[2], point, cat[3], _kind(k))
@@ -333,14 +366,14 @@ def classify_overlap(poly_a: np.ndarray, poly_b: np.ndarray) -> tuple[str, np.nd
     -------
     kind : str, ``"none"`` (no overlap of positive area), ``"sharp"``, ``"flat"``, ``"deep"``
         (1, 2, >= 3 penetrating vertices) or ``"crossing"`` (overlap without any penetrating
-        vertex: no contact force is generated; the caller should treat it as a failure)
-    overlap : (m, 2) array, the intersection polygon
+        vertex, pushed apart by one :func:`_crossing` record)
+    overlap : (m, 2) array, the intersection polygon (Sutherland-Hodgman clipping)
     """
     overlap = clip_polygon(poly_a, poly_b)
-    count = len(find_contacts(poly_a, poly_b))
-    if count:
-        return _kind(count), overlap
-    return ("crossing" if polygon_area(overlap) > 0.0 else "none"), overlap
+    if polygon_area(overlap) <= 0.0:
+        return "none", overlap
+    hits = _pair_hits(np.asarray(poly_a, dtype=float), np.asarray(poly_b, dtype=float))
+    return (hits.kind if hits is not None else "crossing"), overlap
 
 
 # --------------------------------------------------------------------------- contact law

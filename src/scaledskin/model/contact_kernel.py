@@ -80,7 +80,8 @@ INT_COLUMNS = ("pair", "body_a", "body_b", "poly_a", "poly_b", "into_b", "vertex
 """Columns of the integer record table: pair index ``k``, the two bodies (indices into
 ``model.rigid_bodies``), the polygons' indices within their bodies, 1 where a vertex of a is
 inside b, the penetrating vertex, the penetrated edge (vertices ``edge``, ``edge + 1``) and
-the number of penetrating vertices of that polygon pair (1 sharp, 2 flat, >= 3 deep)."""
+the number of penetrating vertices of that polygon pair (1 sharp, 2 flat, >= 3 deep; 0 for
+the one record of a crossing, :func:`_crossing`)."""
 FLOAT_COLUMNS = ("delta", "force", "point_x", "point_y", "normal_x", "normal_y")
 """Columns of the float record table: penetration (length), force magnitude (force),
 current vertex (length), unit inward normal of the penetrated edge."""
@@ -165,6 +166,49 @@ def _penetrations(cur, nrm, pv, pe, into_b, tol, ints, floats, m):
 
 
 @numba.njit(cache=True)
+def _crossing(cur, nrm, pa, pb, ints, floats, m):
+    """:func:`.contact._crossing`: one record at ``m`` for polygons ``pa`` and ``pb`` that
+    overlap with no vertex inside the other; returns the new row count (``m`` when an edge
+    line separates them)."""
+    best, b_into, b_vertex, b_edge, b_poly, b_other = np.inf, 0, 0, 0, 0, 0
+    for side in range(2):
+        pv, pe = (pa, pb) if side == 0 else (pb, pa)
+        smallest, edge, vertex = np.inf, -1, -1
+        for j in range(_N_V):
+            deepest, at = -np.inf, -1
+            for i in range(_N_V):
+                d = ((cur[pv, i, 0] - cur[pe, j, 0]) * nrm[pe, j, 0]
+                     + (cur[pv, i, 1] - cur[pe, j, 1]) * nrm[pe, j, 1])
+                if d > deepest:
+                    deepest, at = d, i
+            if not deepest > 0.0:
+                return m  # this edge's line separates them
+            if deepest < smallest:
+                smallest, edge, vertex = deepest, j, at
+        if smallest < best:
+            best, b_into, b_vertex, b_edge, b_poly, b_other = (smallest, 1 - side, vertex,
+                                                              edge, pv, pe)
+    ints[m, 5], ints[m, 6], ints[m, 7] = b_into, b_vertex, b_edge
+    floats[m, 0] = best
+    floats[m, 2], floats[m, 3] = cur[b_poly, b_vertex, 0], cur[b_poly, b_vertex, 1]
+    floats[m, 4], floats[m, 5] = nrm[b_other, b_edge, 0], nrm[b_other, b_edge, 1]
+    return m + 1
+
+
+@numba.njit(cache=True)
+def _polygon_pair(cur, nrm, pa, pb, tol, ints, floats, m):
+    """The records of polygons ``pa``, ``pb`` at ``m`` (a's vertices into b, b's into a,
+    or one crossing record); returns the new row count and whether it is a crossing."""
+    m0 = m
+    m = _penetrations(cur, nrm, pa, pb, 1, tol, ints, floats, m)
+    m = _penetrations(cur, nrm, pb, pa, 0, tol, ints, floats, m)
+    if m == m0:
+        m = _crossing(cur, nrm, pa, pb, ints, floats, m)
+        return m, m > m0
+    return m, False
+
+
+@numba.njit(cache=True)
 def _pair_hits(cur, nrm, box, pairs, k, first, tol, ints, floats, m):
     """Broad and narrow phase over the polygon pairs of candidate pair ``k``
     (:func:`.contact._body_hits`); appends complete records at ``m``, returns the count."""
@@ -174,12 +218,11 @@ def _pair_hits(cur, nrm, box, pairs, k, first, tol, ints, floats, m):
             if not _boxes_overlap(box, pa, pb):
                 continue
             m0 = m
-            m = _penetrations(cur, nrm, pa, pb, 1, tol, ints, floats, m)
-            m = _penetrations(cur, nrm, pb, pa, 0, tol, ints, floats, m)
+            m, crossing = _polygon_pair(cur, nrm, pa, pb, tol, ints, floats, m)
             for r in range(m0, m):
                 ints[r, 0], ints[r, 1], ints[r, 2] = k, a, b
                 ints[r, 3], ints[r, 4] = pa - first[a], pb - first[b]
-                ints[r, 8] = m - m0
+                ints[r, 8] = 0 if crossing else m - m0
     return m
 
 
@@ -266,8 +309,7 @@ def contact_energy_only(q, body_dofs, poly_ref, poly_length, body_first_poly, bo
             for pb in range(first[b], first[b + 1]):
                 if not _boxes_overlap(box, pa, pb):
                     continue
-                m = _penetrations(cur, nrm, pa, pb, 1, facing_tolerance, ints, floats, 0)
-                m = _penetrations(cur, nrm, pb, pa, 0, facing_tolerance, ints, floats, m)
+                m, _ = _polygon_pair(cur, nrm, pa, pb, facing_tolerance, ints, floats, 0)
                 for r in range(m):
                     length = poly_length[pb] if ints[r, 5] else poly_length[pa]
                     pair_total += _law(floats[r, 0], length, width, modulus, c1, c2,
@@ -474,7 +516,7 @@ class ContactTable(NamedTuple):
         loop)."""
         from .contact import BodyContact, ContactRecord
 
-        kinds = {1: "sharp", 2: "flat"}
+        kinds = {0: "crossing", 1: "sharp", 2: "flat"}
         return tuple(
             BodyContact((int(row[1]), int(row[2])), ContactRecord(
                 "ab" if row[5] else "ba", int(row[6]), int(row[7]), float(val[0]),
