@@ -4,7 +4,7 @@ import pytest
 from click.testing import CliRunner
 
 from scaledskin.face.cli import main
-from scaledskin.face.report import write_report
+from scaledskin.face.report import Report, write_report
 from scaledskin.face.reproduce import STUDIES, write_figure
 from scaledskin.paper.figures import FIGURES, Figure, LandscapePanel
 from scaledskin.paper.findings import Finding
@@ -17,6 +17,7 @@ def test_reproduce_one_figure_writes_its_data_and_the_report(tmp_path):
                                        "--quiet"])
     assert result.exit_code == 0, result.output
     assert "findings agree" in result.output
+    assert "calibrated" not in result.output  # a bare figure needs no calibration
     report = (tmp_path / "report.md").read_text()
     assert "| P5 |" in report and "| P6 |" in report
     assert "agreed" in report
@@ -62,6 +63,17 @@ def test_a_panels_landscapes_are_saved_in_its_folder():
 
 def test_report_lists_each_finding_with_its_verdict(tmp_path):
     findings = [Finding("P1", "a", "1", "1.0", True), Finding("P2", "b", "3", "11", False, "why")]
-    text = write_report(tmp_path, findings).read_text()
+    text = write_report(tmp_path, Report(findings)).read_text()
     assert "| P1 | a | 1 | 1.0 | agreed |  |" in text
     assert "| P2 | b | 3 | 11 | differs | why |" in text
+    assert "1/2 findings agreed" in text
+
+
+def test_report_sets_the_two_bond_models_side_by_side(tmp_path):
+    rigid = [Finding("P1", "a", "1", "1.0", True), Finding("P2", "b", "3", "11", False, "why")]
+    bonded = [Finding("P1", "a", "1", "1.0", True), Finding("P2", "b", "3", "3.0", True)]
+    report = Report(rigid, bonded, {"modulus": 1.028})
+    assert report.agreed == (1, 2)
+    text = write_report(tmp_path, report).read_text()
+    assert "| P2 | b | 3 | 11 | differs | 3.0 | agreed | why |" in text
+    assert "E_b = 1.028 MPa" in text and "2/2 findings agreed" in text

@@ -117,21 +117,32 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
               default=Path("results"), show_default=True, help="directory for figures and report")
 @click.option("--only", multiple=True, help="run only this study (repeatable), e.g. fig2b")
+@click.option("--rigid-only", is_flag=True,
+              help="only the paper's rigid bond, not the calibrated compliant bond too")
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def reproduce_command(out: Path, only: tuple[str, ...], quiet: bool) -> None:
+def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
+                      quiet: bool) -> None:
     """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
     from .reproduce import STUDIES, reproduce
 
     unknown = sorted(set(only) - set(STUDIES))
     if unknown:
         _fail(f"unknown study {', '.join(unknown)}; choose from {', '.join(STUDIES)}")
-    total = len(only) if only else len(STUDIES)
+    from ..paper.figures import BARE_FIGURES
+
+    names = list(only) or list(STUDIES)
+    scaled = sum(1 for name in names if name not in BARE_FIGURES)
+    total = len(names) + (0 if rigid_only or not scaled else 1 + scaled)
     with tqdm(total=total, desc="paper studies", unit="study", disable=quiet) as bar:
-        findings = reproduce(out, list(only) or None,
-                             progress=lambda name: (bar.set_postfix_str(name), bar.update(1)))
-    agreed = sum(f.agreed for f in findings)
-    click.echo(f"{agreed}/{len(findings)} findings agree with the paper; "
-               f"report: {out / 'report.md'}")
+        report = reproduce(out, list(only) or None, calibrated=not rigid_only,
+                           progress=lambda name: (bar.set_postfix_str(name), bar.update(1)))
+    rigid, calibrated = report.agreed
+    n = len(report.rigid)
+    click.echo(f"rigid bond (the paper's model): {rigid}/{n} findings agree with the paper"
+               + ("" if calibrated is None else
+                  f"; calibrated bond (E_b = {report.bond['modulus']:g}, fitted to P2): "
+                  f"{calibrated}/{n}")
+               + f"; report: {out / 'report.md'}")
 
 
 def _progress_bar(total: int, quiet: bool, desc: str):

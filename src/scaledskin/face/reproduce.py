@@ -1,26 +1,30 @@
 """``scaledskin reproduce``: regenerate the paper's studies and a report beside its numbers.
 
-Each study of :data:`STUDIES` is a pure computation ``() -> Figure``
-(:mod:`scaledskin.paper.figures`). :func:`reproduce` runs them side by side in worker
-processes; each worker also writes its figure's files (:func:`write_figure`), so only the
-findings cross back to the parent, which writes ``report.md``.
+Each study of :data:`STUDIES` is a pure computation ``(bond=None) -> Figure``
+(:mod:`scaledskin.paper.figures`). :func:`reproduce` runs each twice, side by side in
+worker processes: with the paper's rigid bond, and with the one calibrated compliant bond
+(:func:`scaledskin.paper.calibration.calibrated_bond`, fitted to P2 alone, itself computed
+in a worker while the rigid studies run). Each worker also writes its figure's files
+(:func:`write_figure`; the calibrated ones under ``calibrated_bond/``), so only the findings
+cross back to the parent, which writes ``report.md`` with both models side by side.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
+from ..paper.calibration import calibrated_bond
+from ..paper.figures import BARE_FIGURES, Figure
 from ..paper.figures import FIGURES as STUDIES
-from ..paper.figures import Figure
 from ..paper.findings import Finding
 from . import plot
 from .io import save
-from .report import write_report
+from .report import Report, write_report
 
-__all__ = ["STUDIES", "reproduce", "run_study", "write_figure"]
+__all__ = ["CALIBRATED", "STUDIES", "reproduce", "run_study", "write_figure"]
 
 
 def write_figure(figure: Figure, out: Path) -> list[Finding]:
@@ -46,15 +50,22 @@ def write_figure(figure: Figure, out: Path) -> list[Finding]:
     return list(figure.findings)
 
 
-def run_study(name: str, out: Path) -> list[Finding]:
-    """Compute the study ``name`` and write its files into ``out``: one worker's job."""
-    return write_figure(STUDIES[name](), out)
+def run_study(name: str, out: Path, bond: dict | None = None) -> list[Finding]:
+    """Compute the study ``name`` (with ``bond`` on every scaled design) and write its files
+    into ``out``: one worker's job."""
+    return write_figure(STUDIES[name](bond=bond), out)
+
+
+#: the folder of the calibrated bond's files, under the output directory
+CALIBRATED = "calibrated_bond"
 
 
 def reproduce(out: str | Path, only: list[str] | None = None,
               progress: Callable[[str], None] | None = None,
-              workers: int = max(1, os.cpu_count() or 1)) -> list[Finding]:
-    """Run the paper's studies (all, or those named in ``only``) into ``out``.
+              workers: int = max(1, os.cpu_count() or 1),
+              calibrated: bool = True) -> Report:
+    """Run the paper's studies (all, or those named in ``only``) into ``out``, with the
+    rigid bond and (``calibrated``) with the calibrated one.
 
     Parameters
     ----------
@@ -63,27 +74,56 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     only : list of str, optional
         Names from :data:`STUDIES`; all of them when None or empty.
     progress : callable, optional
-        Called with each study's name as it finishes.
+        Called with each study's name as it finishes (``"calibration"`` and
+        ``"<name> (calibrated bond)"`` too).
     workers : int
         Worker processes at most.
+    calibrated : bool
+        Also run the calibrated-bond model (where a selected figure has scales).
 
     Returns
     -------
-    list of Finding
-        In the order of :data:`STUDIES`, as written to ``out/report.md``.
+    Report
+        The findings of each model, in the order of :data:`STUDIES`, as written to
+        ``out/report.md``.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     names = [name for name in STUDIES if not only or name in only]
-    results: dict[str, list[Finding]] = {}
+    # a bond changes nothing in a bare figure: no calibration for those alone
+    calibrated = calibrated and any(name not in BARE_FIGURES for name in names)
+    rigid: dict[str, list[Finding]] = {}
+    bonded: dict[str, list[Finding]] = {}
+    bond = None
     # each study is a pure function of its designs: run them side by side, one per core;
     # the worker writes its own files, so its results (models, states) never need pickling
-    with ProcessPoolExecutor(max_workers=min(workers, len(names)) or 1) as pool:
-        futures = {pool.submit(run_study, name, out): name for name in names}
-        for future in as_completed(futures):
-            results[futures[future]] = future.result()
-            if progress is not None:
-                progress(futures[future])
-    findings = [f for name in names for f in results[name]]
-    write_report(out, findings)
-    return findings
+    with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names)))) as pool:
+        futures = {pool.submit(run_study, name, out): (name, False) for name in names}
+        if calibrated:
+            futures[pool.submit(calibrated_bond)] = ("calibration", None)
+        pending = set(futures)
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                name, kind = futures[future]
+                if kind is None:  # the calibration: now the bonded studies can start
+                    bond = future.result()
+                    for other in names:
+                        if other in BARE_FIGURES:  # no scales: the bond changes nothing
+                            continue
+                        extra = pool.submit(run_study, other, out / CALIBRATED, bond)
+                        futures[extra] = (other, True)
+                        pending.add(extra)
+                elif kind:
+                    bonded[name] = future.result()
+                else:
+                    rigid[name] = future.result()
+                if progress is not None:
+                    progress(name if not kind else f"{name} (calibrated bond)")
+    for name in names:
+        if name in BARE_FIGURES and calibrated:
+            bonded[name] = rigid[name]
+    report = Report([f for name in names for f in rigid[name]],
+                    [f for name in names for f in bonded[name]] if calibrated else None, bond)
+    write_report(out, report)
+    return report

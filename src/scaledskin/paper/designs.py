@@ -17,30 +17,38 @@ def bare_strip(curvature_star: float = 1e-4) -> Design:
                              "imperfection": {"curvature_star": curvature_star}})
 
 
-def paper_experiment(curvature_star: float = 1e-4, face: str = "top") -> Design:
-    """Six scales t = 2.5, d = 0.5 mm (L = 7.75 mm), E_ct = 3 GPa, on one face (figure 4)."""
-    return design_from_dict({
+def _bonded(data: dict, bond: dict | None) -> dict:
+    """The design mapping with a compliant ``[bond]`` table, or the paper's rigid bond."""
+    return data if bond is None else {**data, "bond": dict(bond)}
+
+
+def paper_experiment(curvature_star: float = 1e-4, face: str = "top",
+                     bond: dict | None = None) -> Design:
+    """Six scales t = 2.5, d = 0.5 mm (L = 7.75 mm), E_ct = 3 GPa, on one face (figure 4);
+    ``bond``: a compliant bond's table (:class:`~scaledskin.design.Bond`), None: rigid."""
+    return design_from_dict(_bonded({
         "membrane": dict(PAPER_MEMBRANE),
         "name": "paper experiment",
         "scales": [{"face": face, "count": 6, "thickness": 2.5, "gap": 0.5,
                     "contact_modulus": CONTACT_MODULUS}],
         "imperfection": {"curvature_star": curvature_star},
-    })
+    }, bond))
 
 
 def normalised(count: int, thickness_star: float, *, gap_star: float | None = None,
                length_star: float | None = None, face: str = "top",
-               curvature_star: float = 1e-4, name: str | None = None) -> Design:
+               curvature_star: float = 1e-4, name: str | None = None,
+               bond: dict | None = None) -> Design:
     """A uniform design of the normalised studies on the paper's strip (t_m / L_m = 0.028,
     E_ct / E = 3000 / 4.5): ``t / L_m``, and ``d / L_m`` or ``L / L_m`` (the other follows
     from ``N_s L + (N_s + 1) d = L_m``)."""
     length = PAPER_MEMBRANE["length"]
     if gap_star is None:
         gap_star = (1.0 - count * length_star) / (count + 1)
-    return design_from_dict({
+    return design_from_dict(_bonded({
         "membrane": dict(PAPER_MEMBRANE),
         "name": name or f"{face}, N_s={count}, t*={thickness_star:g}, d*={gap_star:.4g}",
         "scales": [{"face": face, "count": count, "thickness": thickness_star * length,
                     "gap": gap_star * length, "contact_modulus": CONTACT_MODULUS}],
         "imperfection": {"curvature_star": curvature_star},
-    })
+    }, bond))

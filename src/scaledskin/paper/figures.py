@@ -18,7 +18,7 @@ from ..studies.landscape import PROBE_SETTINGS, LandscapeResult, landscape
 from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
 
-__all__ = ["FIGURES", "Figure", "LandscapePanel", "Saved"]
+__all__ = ["BARE_FIGURES", "FIGURES", "Figure", "LandscapePanel", "Saved"]
 
 STEPS = 120  # probe steps per landscape (resolution 0.0045 in delta_T*)
 JAM_STEPS = 60  # for the one-face studies, where several designs jam
@@ -118,7 +118,11 @@ def _ii_verdict(result: LandscapeResult) -> str:
     return f"stable (barrier {result.mode_ii_barrier:.2f} U0)" if verdict == "stable" else verdict
 
 
-def fig2b() -> Figure:
+def _mm(value: float | None) -> str:
+    return "none" if value is None else f"{value:.3g}"
+
+
+def fig2b(bond: dict | None = None) -> Figure:
     """Figure 2b: force against end shortening of the bare strip (P1)."""
     design = bare_strip()
     result = compress(design, to=0.2 * design.membrane.length, steps=100)
@@ -131,10 +135,11 @@ def fig2b() -> Figure:
                    saved=(Saved("fig2b_bare_compression", result),))
 
 
-def fig4() -> Figure:
+def fig4(bond: dict | None = None) -> Figure:
     """Figures 4c, 4d: the scaled strip in modes Ie and Ii (P2-P4)."""
     bare = compress(bare_strip(), to=6.0, steps=120)
-    runs = {mode: compress(paper_experiment(curvature_star=sign * 1e-4), to=6.0, steps=120)
+    runs = {mode: compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond), to=6.0,
+                           steps=120)
             for mode, sign in (("Ie", 1.0), ("Ii", -1.0))}
     ratio = runs["Ie"].critical_force / bare.critical_force
     ii, ie = runs["Ii"], runs["Ie"]
@@ -150,7 +155,7 @@ def fig4() -> Figure:
         Finding("P2", "critical force, scaled / bare", "about 3", f"{ratio:.1f}",
                 abs(ratio / 3 - 1) < 0.3, rigid),
         Finding("P3", "mode Ii first contact / all gaps closed (mm)", "1.2 / 4.2",
-                f"{first} / {closed}; Ie: "
+                f"{_mm(first)} / {_mm(closed)}; Ie: "
                 f"{'no contact' if ie.n_contacts.max() == 0 else 'contact'}",
                 onsets, "the gaps close at a hinge rotation d/(t_m/2 + t); the rigid-link chain "
                 "reaches it earlier (docs/validation.md)"),
@@ -160,7 +165,7 @@ def fig4() -> Figure:
     ], saved=tuple(Saved(f"fig4_{mode}", run, profile_at=6.0) for mode, run in runs.items()))
 
 
-def fig5() -> Figure:
+def fig5(bond: dict | None = None) -> Figure:
     """Figure 5: the bare strip's landscape (P5, P6)."""
     panel = _landscapes("fig5", {"bare": bare_strip()}, "bare membrane")
     result = panel.results["bare"]
@@ -178,9 +183,10 @@ def fig5() -> Figure:
     ], panels=(panel,))
 
 
-def fig6() -> Figure:
+def fig6(bond: dict | None = None) -> Figure:
     """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
-    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15) for n in (3, 5, 6)}
+    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, bond=bond)
+               for n in (3, 5, 6)}
     panel = _landscapes("fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
     results = panel.results
     parts, ok = [], True
@@ -201,13 +207,13 @@ def fig6() -> Figure:
                             "far stiffer than the paper's (see P2)")], panels=(panel,))
 
 
-def fig7() -> Figure:
+def fig7(bond: dict | None = None) -> Figure:
     """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
     t/L_m = 0.05, N_s varied (P8)."""
-    a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05)
+    a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05, bond=bond)
                               for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
                     JAM_STEPS)
-    b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01)
+    b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01, bond=bond)
                               for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05", JAM_STEPS)
     jammed = [label for label, r in b.results.items() if r.jammed]
     return _figure([Finding("P8", "one face, d* = 0.01, many short scales", "the stiffest "
@@ -216,12 +222,12 @@ def fig7() -> Figure:
                             "model jams the less stiff designs too (see P2)")], panels=(a, b))
 
 
-def fig9() -> Figure:
+def fig9(bond: dict | None = None) -> Figure:
     """Figure 9: t/L_m = 0.04, d/L_m = 0.05, N_s = 3 on (a) one face each, (b) both (P9)."""
-    a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face)
+    a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face, bond=bond)
                               for face in ("top", "bottom")}, "one face each")
-    b = _landscapes("fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both")},
-                    "both faces")
+    b = _landscapes("fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both",
+                                                 bond=bond)}, "both faces")
     r = b.results["both"]
     two = _mode(r, "II")
     ones = [m for m in r.modes if m.kind == "I" and abs(m.delta_T_star) > 0.12]
@@ -234,14 +240,17 @@ def fig9() -> Figure:
                    panels=(a, b))
 
 
-def fig10() -> Figure:
+def fig10(bond: dict | None = None) -> Figure:
     """Figure 10: both faces, (a) t varied, (b) d varied, (c) N_s varied (P10, P11)."""
     panels = (
-        _landscapes("fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both")
+        _landscapes("fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both",
+                                                     bond=bond)
                                for t in (0.02, 0.04, 0.06, 0.09)}, "both faces, d*=0.05"),
-        _landscapes("fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both")
+        _landscapes("fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both",
+                                                     bond=bond)
                                for d in (0.03, 0.05, 0.08)}, "both faces, t*=0.04"),
-        _landscapes("fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both")
+        _landscapes("fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both",
+                                                      bond=bond)
                                for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04"),
     )
     a, b, c = (panel.results for panel in panels)
@@ -264,6 +273,9 @@ def fig10() -> Figure:
     ], panels=panels)
 
 
-#: figure name to its computation, ``() -> Figure``
+#: figure name to its computation, ``(bond=None) -> Figure`` (``bond``: a compliant bond's
+#: table for every scaled design; None: the paper's rigid bond)
 FIGURES = {"fig2b": fig2b, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7,
            "fig9": fig9, "fig10": fig10}
+#: the figures whose designs have no scales: a bond changes nothing in them
+BARE_FIGURES = ("fig2b", "fig5")
