@@ -242,11 +242,28 @@ class BeamSet:
         return _set_add(q, self.dofs, self.offsets, self.l0, self.cos0, self.sin0, self.ea, self.ei,
                         position, gradient, band)
 
+    def max_strain(self, q: np.ndarray) -> float:
+        """The largest axial strain ``|l / l0 - 1|`` of the elements (``l`` the current
+        chord), compiled: the membrane-strain limit is checked at every probe state."""
+        return float(_max_strain(q, self.dofs, self.offsets, self.l0)) if len(self.dofs) else 0.0
+
     def coordinates(self, q: np.ndarray) -> np.ndarray:
         """Element end coordinates (n_e, 6) ``[x1, y1, th1, x2, y2, th2]`` through the map."""
         out = np.empty((len(self.dofs), 6))
         _coordinates(q, self.dofs, self.offsets, out)
         return out
+
+
+@njit(cache=True)
+def _max_strain(q, dofs, offsets, l0):
+    """The largest axial strain ``|l / l0 - 1|`` over the elements (``l`` the chord)."""
+    x, o = np.empty(6), np.empty(4)
+    worst = 0.0
+    for e in range(dofs.shape[0]):
+        _ends(q, dofs, offsets, e, x, o)
+        chord = np.hypot(x[3] - x[0], x[4] - x[1])
+        worst = max(worst, abs(chord / l0[e] - 1.0))
+    return worst
 
 
 @njit(cache=True)

@@ -244,7 +244,9 @@ def _refine(model, probe, lower, upper, settings: SolverSettings):
         else:
             if fa * fb > 0.0:
                 return None
-            t = brentq(g, a, b, xtol=1e-12 * model.design.membrane.length, rtol=1e-12,
+            # an equilibrium's energy is stationary: 1e-9 L_m in position is far below
+            # round-off in energy
+            t = brentq(g, a, b, xtol=1e-9 * model.design.membrane.length, rtol=1e-12,
                        maxiter=60)
         result = cache[t] if t in cache else force(t)[1]
     except (_NoRoot, ValueError, RuntimeError):

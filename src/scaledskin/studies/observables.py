@@ -28,9 +28,7 @@ def limit_values(model: Model, q: np.ndarray, evaluation) -> dict[str, float]:
     the width), over the membrane's modulus; 0 without contact. ``evaluation`` is the
     state's :class:`~scaledskin.model.energy.Evaluation` (its contact records).
     """
-    ends = element_coordinates(model, q[:model.n_dof])
-    chord = np.hypot(ends[:, 3] - ends[:, 0], ends[:, 4] - ends[:, 1])
-    strain = float(np.max(np.abs(chord / model.l0 - 1.0))) if len(chord) else 0.0
+    strain = model.beams.max_strain(q[:model.n_dof])
     stress = 0.0
     table = evaluation.contact_table
     if table is not None and table.n_records:
