@@ -26,6 +26,7 @@ from pydantic import (
 
 __all__ = [
     "Bond",
+    "Classification",
     "Contact",
     "Design",
     "DesignError",
@@ -229,6 +230,24 @@ class Limits(_Frozen):
     bond_stress_star: _Limit = 0.2
 
 
+class Classification(_Frozen):
+    """How a landscape names and judges its modes (the two constants that decide verdicts).
+
+    ``mode_ii_lobe``: an S-shaped state is mode II when its smaller lobe reaches this
+    fraction of the larger one (the paper's mode II shifted toward the intrados of a
+    one-face design has lobes of about 10 %; below, the shape is a mode I with a ripple).
+    ``mode_reach_star``: a mode is stable when the descent of the free system from it
+    settles within this distance of it (times ``L_m``, on the mid-point) on a positive
+    definite tangent; from an unstable mode it slides away much farther (to the next mode,
+    0.05-0.2 ``L_m`` on the paper's designs).
+    """
+
+    mode_ii_lobe: Annotated[float, _Number, Field(gt=0, lt=1, allow_inf_nan=False,
+                                                 strict=True)] = 0.05
+    mode_reach_star: Annotated[float, _Number, Field(gt=0, lt=0.5, allow_inf_nan=False,
+                                                    strict=True)] = 0.01
+
+
 class Design(_Frozen):
     """A complete design: what the studies take as input, and carry in their results."""
 
@@ -239,6 +258,7 @@ class Design(_Frozen):
     contact: Contact = Contact()
     bond: Bond | None = None
     limits: Limits = Limits()
+    classification: Classification = Classification()
     name: str | None = None
 
     @field_validator("scales", mode="before")

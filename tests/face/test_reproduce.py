@@ -77,3 +77,19 @@ def test_report_sets_the_two_bond_models_side_by_side(tmp_path):
     text = write_report(tmp_path, report).read_text()
     assert "| P2 | b | 3 | 11 | differs | 3.0 | agreed | why |" in text
     assert "E_b = 1.028 MPa" in text and "2/2 findings agreed" in text
+
+
+def test_tolerances_are_settable_and_listed(tmp_path):
+    # P5's tolerance tightened to nothing: the bare landscape's P5 now differs, and the
+    # report says which value judged it
+    result = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path), "--only", "fig5",
+                                       "--tolerance", "P5=1e-9", "--quiet"])
+    assert result.exit_code == 0, result.output
+    report = (tmp_path / "report.md").read_text()
+    p5 = next(line for line in report.splitlines() if line.startswith("| P5 |"))
+    assert "| differs |" in p5
+    assert "`P5` = 1e-09 (default 0.01)" in report
+    bad = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path / "x"), "--only",
+                                    "fig5", "--tolerance", "P55=1"])
+    assert bad.exit_code == 2 and "no tolerance named 'P55'" in bad.output
+    assert not (tmp_path / "x").exists()

@@ -77,3 +77,25 @@ def test_a_design_jams_by_the_bond_stress_limit_and_not_without_it():
     n = len(strict.delta_T_star)
     common = np.isin(free.delta_T_star, strict.delta_T_star)
     assert common.sum() >= n - 1
+
+
+def test_the_mode_ii_lobe_is_the_designs_setting():
+    # the bare strip's S-shaped middle mode has equal lobes: mode II for any lobe fraction
+    # below 1; the stable mode I states have no second lobe at all
+    strict = scaledskin.design_from_dict({**bare_strip().to_dict(),
+                                          "classification": {"mode_ii_lobe": 0.9}})
+    result = scaledskin.landscape(strict, 0.1, steps=STEPS)
+    assert [m.kind for m in result.modes] == ["I", "II", "I"]
+    # a mode I with a 10 % counter-lobe reads II with the default 5 % and I with 20 %
+    model = build_model(bare_strip())
+    x = model.node_positions(model.q_ref)[:, 0] / 50.0
+    y = np.where(x < 0.5, 1.0, 0.1) * np.sin(2 * np.pi * x)  # lobes 1 and 0.1 (mm)
+    q = model.q_ref.copy()
+    nodes = [p.dofs[1] for p in model.node_points]
+    q[nodes] += y
+    from scaledskin.studies.observables import classify_mode
+
+    assert classify_mode(model, q) == "II"
+    loose = build_model(scaledskin.design_from_dict({
+        **bare_strip().to_dict(), "classification": {"mode_ii_lobe": 0.2}}))
+    assert classify_mode(loose, q) == "I"

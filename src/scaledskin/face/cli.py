@@ -119,9 +119,11 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
 @click.option("--only", multiple=True, help="run only this study (repeatable), e.g. fig2b")
 @click.option("--rigid-only", is_flag=True,
               help="only the paper's rigid bond, not the calibrated compliant bond too")
+@click.option("--tolerance", "tolerance", multiple=True, metavar="NAME=VALUE",
+              help="an agreement tolerance of the report (repeatable), e.g. P2=0.1")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
-                      quiet: bool) -> None:
+                      tolerance: tuple[str, ...], quiet: bool) -> None:
     """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
     from .reproduce import STUDIES, reproduce
 
@@ -129,12 +131,25 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
     if unknown:
         _fail(f"unknown study {', '.join(unknown)}; choose from {', '.join(STUDIES)}")
     from ..paper.figures import BARE_FIGURES
+    from ..paper.tolerances import resolved
 
+    overrides = {}
+    for item in tolerance:
+        key, _, value = item.partition("=")
+        try:
+            overrides[key.strip()] = float(value)
+        except ValueError:
+            _fail(f"--tolerance {item!r}: give NAME=VALUE with a number, e.g. P2=0.1")
+    try:
+        resolved(overrides)
+    except KeyError as exc:
+        _fail(f"--tolerance: {exc.args[0]}")
     names = list(only) or list(STUDIES)
     scaled = sum(1 for name in names if name not in BARE_FIGURES)
     total = len(names) + (0 if rigid_only or not scaled else 1 + scaled)
     with tqdm(total=total, desc="paper studies", unit="study", disable=quiet) as bar:
         report = reproduce(out, list(only) or None, calibrated=not rigid_only,
+                           tolerances=overrides or None,
                            progress=lambda name: (bar.set_postfix_str(name), bar.update(1)))
     rigid, calibrated = report.agreed
     n = len(report.rigid)

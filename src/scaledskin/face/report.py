@@ -19,6 +19,8 @@ class Report:
     rigid: list[Finding]
     calibrated: list[Finding] | None = None
     bond: dict | None = None
+    #: the tolerances the findings were judged with (name to value)
+    tolerances: dict | None = None
 
     @property
     def agreed(self) -> tuple[int, int | None]:
@@ -82,6 +84,16 @@ def write_report(out: Path, report: Report) -> Path:
                      g.tool if g else "-",
                      ("agreed" if g.agreed else "differs") if g else "-", f.reason)
             lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    if report.tolerances:
+        from ..paper.tolerances import TOLERANCES
+
+        lines += ["", "Agreement tolerances (`scaledskin reproduce --tolerance NAME=VALUE`):", ""]
+        for key, value in report.tolerances.items():
+            meaning = TOLERANCES[key].meaning if key in TOLERANCES else ""
+            default = TOLERANCES[key].value if key in TOLERANCES else value
+            lines.append(f"- `{key}` = {value:g}" + ("" if value == default else
+                                                     f" (default {default:g})")
+                         + f": {meaning}")
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

@@ -20,6 +20,7 @@ from ..paper.calibration import calibrated_bond
 from ..paper.figures import BARE_FIGURES, Figure
 from ..paper.figures import FIGURES as STUDIES
 from ..paper.findings import Finding
+from ..paper.tolerances import resolved
 from . import plot
 from .io import save
 from .report import Report, write_report
@@ -50,10 +51,11 @@ def write_figure(figure: Figure, out: Path) -> list[Finding]:
     return list(figure.findings)
 
 
-def run_study(name: str, out: Path, bond: dict | None = None) -> list[Finding]:
-    """Compute the study ``name`` (with ``bond`` on every scaled design) and write its files
-    into ``out``: one worker's job."""
-    return write_figure(STUDIES[name](bond=bond), out)
+def run_study(name: str, out: Path, bond: dict | None = None,
+              tolerances: dict | None = None) -> list[Finding]:
+    """Compute the study ``name`` (with ``bond`` on every scaled design, the findings judged
+    with ``tolerances``) and write its files into ``out``: one worker's job."""
+    return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
 
 
 #: the folder of the calibrated bond's files, under the output directory
@@ -63,7 +65,7 @@ CALIBRATED = "calibrated_bond"
 def reproduce(out: str | Path, only: list[str] | None = None,
               progress: Callable[[str], None] | None = None,
               workers: int = max(1, os.cpu_count() or 1),
-              calibrated: bool = True) -> Report:
+              calibrated: bool = True, tolerances: dict | None = None) -> Report:
     """Run the paper's studies (all, or those named in ``only``) into ``out``, with the
     rigid bond and (``calibrated``) with the calibrated one.
 
@@ -80,6 +82,13 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         Worker processes at most.
     calibrated : bool
         Also run the calibrated-bond model (where a selected figure has scales).
+    tolerances : dict, optional
+        Overrides of :data:`scaledskin.paper.tolerances.TOLERANCES` (name to value).
+
+    Raises
+    ------
+    KeyError
+        A tolerance override names no tolerance (before anything runs).
 
     Returns
     -------
@@ -87,6 +96,7 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         The findings of each model, in the order of :data:`STUDIES`, as written to
         ``out/report.md``.
     """
+    used = resolved(tolerances)  # an unknown name fails here, before any study runs
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     names = [name for name in STUDIES if not only or name in only]
@@ -98,7 +108,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     # each study is a pure function of its designs: run them side by side, one per core;
     # the worker writes its own files, so its results (models, states) never need pickling
     with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names)))) as pool:
-        futures = {pool.submit(run_study, name, out): (name, False) for name in names}
+        futures = {pool.submit(run_study, name, out, None, tolerances): (name, False)
+                   for name in names}
         if calibrated:
             futures[pool.submit(calibrated_bond)] = ("calibration", None)
         pending = set(futures)
@@ -111,7 +122,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
                     for other in names:
                         if other in BARE_FIGURES:  # no scales: the bond changes nothing
                             continue
-                        extra = pool.submit(run_study, other, out / CALIBRATED, bond)
+                        extra = pool.submit(run_study, other, out / CALIBRATED, bond,
+                                            tolerances)
                         futures[extra] = (other, True)
                         pending.add(extra)
                 elif kind:
@@ -124,6 +136,7 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         if name in BARE_FIGURES and calibrated:
             bonded[name] = rigid[name]
     report = Report([f for name in names for f in rigid[name]],
-                    [f for name in names for f in bonded[name]] if calibrated else None, bond)
+                    [f for name in names for f in bonded[name]] if calibrated else None, bond,
+                    used)
     write_report(out, report)
     return report

@@ -17,6 +17,7 @@ from ..studies.compression import CompressionResult, compress
 from ..studies.landscape import PROBE_SETTINGS, LandscapeResult, landscape
 from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
+from .tolerances import resolved
 
 __all__ = ["BARE_FIGURES", "FIGURES", "Figure", "LandscapePanel", "Saved"]
 
@@ -122,12 +123,13 @@ def _mm(value: float | None) -> str:
     return "none" if value is None else f"{value:.3g}"
 
 
-def fig2b(bond: dict | None = None) -> Figure:
+def fig2b(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 2b: force against end shortening of the bare strip (P1)."""
     design = bare_strip()
     result = compress(design, to=0.2 * design.membrane.length, steps=100)
     euler, f_cr = design.membrane.euler_load, result.critical_force
-    ok = f_cr is not None and abs(f_cr / euler - 1) < 0.01
+    tol = resolved(tolerances)
+    ok = f_cr is not None and abs(f_cr / euler - 1) < tol["P1"]
     return _figure([Finding("P1", "bare strip critical force F_cr (N)",
                             f"4 pi^2 EI / L_m^2 = {euler:.3f}",
                             f"{f_cr:.4f} ({f_cr / euler - 1:+.2%})", ok,
@@ -135,7 +137,7 @@ def fig2b(bond: dict | None = None) -> Figure:
                    saved=(Saved("fig2b_bare_compression", result),))
 
 
-def fig4(bond: dict | None = None) -> Figure:
+def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figures 4c, 4d: the scaled strip in modes Ie and Ii (P2-P4)."""
     bare = compress(bare_strip(), to=6.0, steps=120)
     runs = {mode: compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond), to=6.0,
@@ -144,16 +146,17 @@ def fig4(bond: dict | None = None) -> Figure:
     ratio = runs["Ie"].critical_force / bare.critical_force
     ii, ie = runs["Ii"], runs["Ie"]
     first, closed = ii.first_contact_delta_L, ii.all_closed_delta_L
-    onsets = (first is not None and closed is not None and abs(first - 1.2) < 0.2
-              and abs(closed - 4.2) < 0.5 and ie.n_contacts.max() == 0)
+    tol = resolved(tolerances)
+    onsets = (first is not None and closed is not None and abs(first - 1.2) < tol["P3_first"]
+              and abs(closed - 4.2) < tol["P3_closed"] and ie.n_contacts.max() == 0)
     k_ii = ii.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
     k_ie = ie.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
-    uniform = bool(np.all(k_ii > 0) and k_ii.max() / k_ii.min() < 2)
+    uniform = bool(np.all(k_ii > 0) and k_ii.max() / k_ii.min() < tol["P4"])
     localised = bool(np.sign(k_ie.min()) != np.sign(k_ie.max()))
     rigid = "rigid bonded segments: only 3.5 mm of membrane bends (docs/validation.md)"
     return _figure([
         Finding("P2", "critical force, scaled / bare", "about 3", f"{ratio:.1f}",
-                abs(ratio / 3 - 1) < 0.3, rigid),
+                abs(ratio / 3 - 1) < tol["P2"], rigid),
         Finding("P3", "mode Ii first contact / all gaps closed (mm)", "1.2 / 4.2",
                 f"{_mm(first)} / {_mm(closed)}; Ie: "
                 f"{'no contact' if ie.n_contacts.max() == 0 else 'contact'}",
@@ -165,7 +168,7 @@ def fig4(bond: dict | None = None) -> Figure:
     ], saved=tuple(Saved(f"fig4_{mode}", run, profile_at=6.0) for mode, run in runs.items()))
 
 
-def fig5(bond: dict | None = None) -> Figure:
+def fig5(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 5: the bare strip's landscape (P5, P6)."""
     panel = _landscapes("fig5", {"bare": bare_strip()}, "bare membrane")
     result = panel.results["bare"]
@@ -173,17 +176,19 @@ def fig5(bond: dict | None = None) -> Figure:
     mode_ii = _mode(result, "II")
     t_i = max(abs(m.delta_T_star) for m in mode_i) if mode_i else float("nan")
     bif = min((abs(b) for b in result.bifurcations), default=float("nan"))
+    tol = resolved(tolerances)
     p6 = (len(mode_i) == 2 and all(m.stable for m in mode_i) and mode_ii is not None
-          and not mode_ii.stable and abs(mode_ii.delta_T_star) < 1e-3)
+          and not mode_ii.stable and abs(mode_ii.delta_T_star) < tol["P6"])
     return _figure([
         Finding("P5", "bare: mode I delta_T*; C-to-S bifurcation", "-0.19; -0.18",
-                f"{-t_i:.3f}; {-bif:.3f}", abs(t_i - 0.19) < 0.01 and abs(bif - 0.18) < 0.01),
+                f"{-t_i:.3f}; {-bif:.3f}",
+                abs(t_i - 0.19) < tol["P5"] and abs(bif - 0.18) < tol["P5"]),
         Finding("P6", "bare landscape", "two stable mirrored I, unstable II at 0",
                 _describe(result), p6),
     ], panels=(panel,))
 
 
-def fig6(bond: dict | None = None) -> Figure:
+def fig6(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
     designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, bond=bond)
                for n in (3, 5, 6)}
@@ -207,7 +212,7 @@ def fig6(bond: dict | None = None) -> Figure:
                             "far stiffer than the paper's (see P2)")], panels=(panel,))
 
 
-def fig7(bond: dict | None = None) -> Figure:
+def fig7(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
     t/L_m = 0.05, N_s varied (P8)."""
     a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05, bond=bond)
@@ -222,7 +227,7 @@ def fig7(bond: dict | None = None) -> Figure:
                             "model jams the less stiff designs too (see P2)")], panels=(a, b))
 
 
-def fig9(bond: dict | None = None) -> Figure:
+def fig9(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 9: t/L_m = 0.04, d/L_m = 0.05, N_s = 3 on (a) one face each, (b) both (P9)."""
     a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face, bond=bond)
                               for face in ("top", "bottom")}, "one face each")
@@ -230,7 +235,8 @@ def fig9(bond: dict | None = None) -> Figure:
                                                  bond=bond)}, "both faces")
     r = b.results["both"]
     two = _mode(r, "II")
-    ones = [m for m in r.modes if m.kind == "I" and abs(m.delta_T_star) > 0.12]
+    ones = [m for m in r.modes if m.kind == "I"
+            and abs(m.delta_T_star) > resolved(tolerances)["P9"]]
     ok = bool(two and two.stable and two.stable_from_slope and ones
               and all(m.stable for m in ones))
     return _figure([Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3",
@@ -240,7 +246,7 @@ def fig9(bond: dict | None = None) -> Figure:
                    panels=(a, b))
 
 
-def fig10(bond: dict | None = None) -> Figure:
+def fig10(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 10: both faces, (a) t varied, (b) d varied, (c) N_s varied (P10, P11)."""
     panels = (
         _landscapes("fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both",
@@ -273,8 +279,9 @@ def fig10(bond: dict | None = None) -> Figure:
     ], panels=panels)
 
 
-#: figure name to its computation, ``(bond=None) -> Figure`` (``bond``: a compliant bond's
-#: table for every scaled design; None: the paper's rigid bond)
+#: figure name to its computation, ``(bond=None, tolerances=None) -> Figure`` (``bond``: a
+#: compliant bond's table for every scaled design, None: the paper's rigid bond;
+#: ``tolerances``: overrides of :data:`.tolerances.TOLERANCES`)
 FIGURES = {"fig2b": fig2b, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7,
            "fig9": fig9, "fig10": fig10}
 #: the figures whose designs have no scales: a bond changes nothing in them

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .._version import __version__
-from ..design import Contact, Design, Limits
+from ..design import Classification, Contact, Design, Limits
 from ..model.assembly import Model
 from ..model.energy import evaluate
 from ..model.probe import with_probe
@@ -159,7 +159,8 @@ def bare_mode_energy(design: Design, end_shortening_star: float,
     energy unit (force length). A pure function of the membrane, its imperfection and mesh,
     computed once per process for each and reused by every landscape on that membrane."""
     bare = _bare(design).model_copy(update={"name": None, "contact": Contact(),
-                                            "limits": Limits()})
+                                            "limits": Limits(),
+                                            "classification": Classification()})
     return _bare_mode_energy(bare.model_dump_json(), float(end_shortening_star), settings)
 
 
@@ -187,11 +188,12 @@ def _mode_at(model, problem, q: np.ndarray, settings: SolverSettings) -> tuple[b
     mode is a local minimum: the descent converges next to it, to a positive definite
     tangent. From an unstable mode it slides away to another state; the descent runs in
     chunks of :data:`MODE_CHUNK` Newton iterations (the iteration is memoryless, so the
-    iterates are those of one run) and stops once the mid-point is 1 % of ``L_m`` from the
-    mode: a state that far is not this mode. Returns the verdict and the lowest eigenvalue
+    iterates are those of one run) and stops once the mid-point is
+    ``classification.mode_reach_star`` (1 % by default) of ``L_m`` from the mode: a state
+    that far is not this mode. Returns the verdict and the lowest eigenvalue
     of the scaled free tangent at the mode.
     """
-    reach = 0.01 * model.design.membrane.length
+    reach = model.design.classification.mode_reach_star * model.design.membrane.length
     y_mode = model.midpoint.position(q)[1]
     chunk = replace(settings, max_iterations=MODE_CHUNK)
     result, spent = None, 0

@@ -47,8 +47,9 @@ def classify_mode(model: Model, q: np.ndarray) -> str | None:
     """``"Ie"``, ``"Ii"``, ``"I"`` or ``"II"`` from the shape; ``None`` while still flat.
 
     Mode I is a single bow (C shape), mode II an S shape: the deflection changes sign and
-    the smaller lobe is at least 5 % of the larger (the paper's mode II shifted toward the
-    intrados of a one-face design has lobes of about 10 %). For scales on one face only, a
+    the smaller lobe is at least ``classification.mode_ii_lobe`` of the larger (5 % by
+    default; the paper's mode II shifted toward the intrados of a one-face design has lobes
+    of about 10 %). For scales on one face only, a
     bow away from that face puts them on the extrados (``Ie``), toward it on the intrados
     (``Ii``); a bare or two-faced design is plain ``I``.
     """
@@ -56,7 +57,8 @@ def classify_mode(model: Model, q: np.ndarray) -> str | None:
     peak = np.max(np.abs(y))
     if peak < 1e-6 * model.design.membrane.length:
         return None
-    if y.max() > 0.05 * peak and y.min() < -0.05 * peak:
+    lobe = model.design.classification.mode_ii_lobe
+    if y.max() > lobe * peak and y.min() < -lobe * peak:
         return "II"
     faces = {f for b in model.rigid_bodies for f in b.faces}
     if len(faces) != 1:
