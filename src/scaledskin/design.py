@@ -37,6 +37,7 @@ __all__ = [
     "ScaleGroup",
     "design_from_dict",
     "load_design",
+    "read_toml",
 ]
 
 
@@ -163,6 +164,9 @@ class Mesh(_Frozen):
 
     elements_per_segment: Annotated[int, _Number, Field(ge=1, le=10_000, strict=True)] = 8
     max_element_length: PositiveFloat | None = None
+    #: the most beam elements a design may ask for (a guard on memory and time: raise it to
+    #: mesh finer on purpose)
+    max_elements: Annotated[int, _Number, Field(ge=1, strict=True)] = 20_000
 
 
 class Contact(_Frozen):
@@ -270,8 +274,53 @@ class Design(_Frozen):
     def _layout_fits(self) -> Design:
         from .model.layout import check_layout  # local: layout depends on this module
 
+        self._magnitudes_in_range()
+        if self.bond is not None and not self.scales:
+            raise ValueError("a `[bond]` ties scales to the membrane, and the design has no "
+                             "scales; remove `[bond]` or add `[[scales]]`")
+        # the mesh, estimated before anything is built: every element of the free length
+        # (the whole length with a compliant bond) at most max_element_length long
+        length = self.membrane.length
+        segments = 1 + sum((g.count if g.count is not None else len(g.positions or ()))
+                           for g in self.scales)
+        estimate = max(length / self.element_length_limit,
+                       segments * self.mesh.elements_per_segment)
+        if not estimate <= self.mesh.max_elements:
+            raise ValueError(
+                f"the mesh would have about {estimate:.3g} elements (L_m / "
+                f"max_element_length = {length:g} / {self.element_length_limit:g}, or "
+                f"{segments} free segments of `mesh.elements_per_segment`), more than "
+                f"`mesh.max_elements` = {self.mesh.max_elements}; give a longer "
+                "`mesh.max_element_length`, or raise `mesh.max_elements` to mesh that finely")
         check_layout(self)
         return self
+
+    def _magnitudes_in_range(self) -> None:
+        """The stiffnesses the model multiplies out must be finite and not vanish in
+        round-off: checked in plain floats (which overflow to inf, silently) before any
+        array is built."""
+        m = self.membrane
+        # a number squared must stay finite: far inside the 1e308 of double precision
+        big, small = 1e150, 1e-150
+        terms = {"E A": m.axial_stiffness, "E I": m.bending_stiffness, "L_m": m.length,
+                 "E I / L_m^2": m.bending_stiffness / m.length**2 if m.length < big else 0.0}
+        for group in self.scales:
+            terms["E_ct w t"] = group.contact_modulus * m.width * group.thickness
+        if self.bond is not None:
+            b = self.bond
+            terms["bond E_b w / h_b"] = (b.modulus_for(m) * m.width / b.thickness_for(m))
+            terms["bond G_b w / h_b"] = (b.shear_modulus_for(m) * m.width / b.thickness_for(m))
+        for name, value in terms.items():
+            if not (small < abs(value) < big):
+                raise ValueError(
+                    f"{name} = {value:.3g}: outside the range the model computes in "
+                    f"({small:g} to {big:g}); rescale the units (lengths in mm, forces in "
+                    "N, moduli in MPa keep the paper's designs near 1)")
+        if abs(self.imperfection.curvature_star) > 2.0 * math.pi:
+            raise ValueError(
+                f"`imperfection.curvature_star` = {self.imperfection.curvature_star:g}: the "
+                "stress-free membrane would wind past a closed circle (|kappa*| > 2 pi); "
+                "give a smaller imperfection")
 
     @property
     def element_length_limit(self) -> float:
@@ -333,22 +382,60 @@ def design_from_dict(data: dict[str, Any], source: str = "design") -> Design:
         raise DesignError(f"{source}: invalid design\n  - " + "\n  - ".join(lines)) from None
 
 
-def load_design(path: str | Path) -> Design:
-    """Read and validate a TOML design file.
+#: the largest design (or sweep) file read, bytes: a design is a few hundred
+MAX_FILE_BYTES = 1_000_000
+
+
+def read_toml(path: str | Path, what: str = "design") -> dict[str, Any]:
+    """A TOML file as a mapping, read safely: a regular file only (not a FIFO or a device,
+    which could block or never end), at most :data:`MAX_FILE_BYTES`, UTF-8, nested no
+    deeper than Python's parser can follow.
 
     Raises
     ------
     DesignError
-        If the file is missing, is not valid TOML, or describes an invalid design.
+        Naming the file and what is wrong with it.
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        if not path.is_file():
+            kind = ("a folder" if path.is_dir() else "not a regular file" if path.exists()
+                    else "missing")
+            raise DesignError(f"{path}: cannot read the {what} file ({kind})")
+        with path.open("rb") as handle:
+            raw = handle.read(MAX_FILE_BYTES + 1)
     except OSError as exc:
-        raise DesignError(f"{path}: cannot read the design file ({exc.strerror})") from None
+        raise DesignError(f"{path}: cannot read the {what} file ({exc.strerror})") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise DesignError(f"{path}: more than {MAX_FILE_BYTES:,} bytes; a {what} file is a "
+                          "few hundred (is this the right file?)")
     try:
-        data = tomllib.loads(text)
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise DesignError(f"{path}: not UTF-8 text (byte {exc.start}); save the {what} file "
+                          "as UTF-8") from None
+    try:
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise DesignError(f"{path}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise DesignError(f"{path}: arrays or tables nested too deep to read; a {what} "
+                          "file nests two or three levels") from None
+
+
+def load_design(path: str | Path) -> Design:
+    """Read and validate a TOML design file (:func:`read_toml`).
+
+    Raises
+    ------
+    DesignError
+        If the file is missing, unreadable, too large, not UTF-8, not valid TOML, or
+        describes an invalid design.
+    """
+    path = Path(path)
+    data = read_toml(path)
     data.setdefault("name", path.stem)
-    return design_from_dict(data, source=str(path))
+    try:
+        return design_from_dict(data, source=str(path))
+    except RecursionError:
+        raise DesignError(f"{path}: values nested too deep to validate") from None

@@ -229,6 +229,7 @@ class Status(enum.StrEnum):
     CONVERGED = "converged"
     DIVERGED = "diverged"
     JAMMED = "jammed"
+    INTERRUPTED = "interrupted"
 
 
 @pytest.mark.parametrize("status", ["diverged", Status.DIVERGED])
@@ -308,9 +309,12 @@ def test_cli_rejects_a_bad_end_shortening(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-@pytest.mark.parametrize("status", ["stopped", Status.JAMMED])
-def test_landscape_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch, status):
-    """Whatever the landscape's status is called, anything but ``converged`` exits 1."""
+@pytest.mark.parametrize("status, code", [("stopped", 1), (Status.DIVERGED, 1),
+                                          (Status.INTERRUPTED, 130)])
+def test_landscape_that_stops_writes_its_files_and_exits_by_status(tmp_path, monkeypatch,
+                                                                   status, code):
+    """A landscape that stops early writes its files and exits 1 (130 when interrupted),
+    whatever its status is called."""
     import scaledskin.studies.landscape as study
 
     real = study.landscape
@@ -324,7 +328,7 @@ def test_landscape_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch
     out = tmp_path / "o"
     run = CliRunner().invoke(main, ["landscape", str(STRIP), "--out", str(out), "--steps", "16",
                                     "--quiet"], catch_exceptions=False)
-    assert run.exit_code == 1
+    assert run.exit_code == code
     assert run.stdout.startswith(f"{status} (jammed): modes ")
     assert (f"landscape stopped early ({status}): membrane strain beyond its limit"
             in run.stderr)
@@ -333,19 +337,20 @@ def test_landscape_that_stops_writes_its_files_and_exits_1(tmp_path, monkeypatch
     assert (out / "landscape.csv").is_file() and (out / "landscape.png").is_file()
 
 
-def test_landscape_whose_probe_jams_writes_its_files_and_exits_1(tmp_path):
+def test_landscape_whose_probe_jams_writes_its_files_and_exits_0(tmp_path):
     """A real jam: with the membrane strain limit lowered to 0.4 % the bare strip's probe
-    (0.56 % at its first step across) stops at the first state beyond it."""
+    (0.56 % at its first step across) stops at the first state beyond it. A jam is a verdict
+    on the design, not a failure: exit 0, with a note on stderr."""
     design = tmp_path / "strict.toml"
     design.write_text(STRIP.read_text(encoding="utf-8")
                       + "\n[limits]\nmembrane_strain = 0.004\n", encoding="utf-8")
     out = tmp_path / "o"
     run = CliRunner().invoke(main, ["landscape", str(design), "--out", str(out), "--steps", "16",
                                     "--quiet"], catch_exceptions=False)
-    assert run.exit_code == 1, run.output
+    assert run.exit_code == 0, run.output
     status = run.stdout.split(" ", 1)[0]
     assert status == "jammed" and "(jammed)" in run.stdout
-    assert run.stderr.startswith(f"scaledskin: landscape stopped early ({status}): ")
+    assert run.stderr.startswith("scaledskin: landscape jammed, a verdict on the design: ")
     summary = json.loads((out / "modes.json").read_text(encoding="utf-8"))
     assert summary["jammed"] is True and summary["status"] == status
     jam = summary["jam"]
@@ -354,3 +359,25 @@ def test_landscape_whose_probe_jams_writes_its_files_and_exits_1(tmp_path):
     _, rows = read_csv(out / "landscape.csv")
     assert rows and all(len(row) == 5 for row in rows)
     assert (out / "landscape.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_an_internal_error_is_not_blamed_on_an_option(tmp_path, monkeypatch):
+    """A bug inside the study exits 3 and says so, instead of blaming --to/--steps."""
+    import scaledskin.face.cli as cli_module
+
+    def broken(*args, **kwargs):
+        raise ValueError("an internal inconsistency")
+
+    monkeypatch.setattr(cli_module, "compress", broken)
+    result = run("compress", STRIP, "--to", "2", "--steps", "5", "--out", tmp_path / "o")
+    assert result.exit_code == 3
+    assert "internal error while computing the compression" in result.stderr
+    assert "--to" not in result.stderr
+
+
+def test_an_out_folder_that_cannot_be_written_is_refused_before_computing(tmp_path):
+    (tmp_path / "afile").write_text("x", encoding="utf-8")
+    for out in (tmp_path / "afile", tmp_path / "afile" / "sub", Path("/")):
+        result = run("compress", STRIP, "--to", "2", "--steps", "5", "--out", out)
+        assert result.exit_code == 2, out
+        assert "--out" in result.stderr

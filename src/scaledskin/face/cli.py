@@ -1,7 +1,9 @@
 """The ``scaledskin`` command. Sits on top of everything; nothing imports it.
 
-``compress`` and ``landscape`` write what they have, then exit 1 when the study did not end
-``converged`` (with its status and message on stderr); errors in the input exit 2.
+``compress`` and ``landscape`` write what they have, then exit by the study's status: 0
+``converged`` or ``jammed`` (a verdict on the design), 1 for a study that stopped early
+(``diverged``, ``nonfinite``, ``step_limit``), 130 ``interrupted``; errors in the input exit
+2 (before anything is computed), an error of the tool itself 3.
 ``reproduce`` exits 0 when its studies ran: a paper design that jams is one of the paper's
 findings, reported in ``report.md``.
 """
@@ -17,6 +19,7 @@ from tqdm import tqdm
 
 from .._version import __version__
 from ..design import DesignError, load_design
+from ..solve.status import StudyArgumentError
 from ..studies.compression import compress
 from .io import save
 
@@ -28,13 +31,55 @@ def _fail(message: str, code: int = 2) -> None:
     sys.exit(code)
 
 
+#: exit codes (README, "Exit codes")
+EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 1, 2, 3, 130
+
+
 def _fail_unless_converged(study: str, result) -> None:
-    """Exit 1 with the status and message of a result that did not end ``converged``
-    (``str()``: the status may be a string or a ``str``-valued enum)."""
+    """Exit by the result's status (``str()``: a string or a ``str``-valued enum):
+    ``converged`` 0; ``jammed`` 0 too, with a note (a verdict on the design, not a
+    failure); ``interrupted`` 130; any other :data:`EXIT_FAILED`."""
     status = str(result.status)
-    if status != "converged":
-        _fail(f"{study} stopped early ({status}): {result.message or 'no message'} "
-              "(the states reached are saved)", 1)
+    if status == "converged":
+        return
+    if status == "jammed":
+        click.echo(f"scaledskin: {study} jammed, a verdict on the design: "
+                   f"{result.message or 'no message'}", err=True)
+        return
+    code = EXIT_INTERRUPTED if status == "interrupted" else EXIT_FAILED
+    _fail(f"{study} stopped early ({status}): {result.message or 'no message'} "
+          "(the states reached are saved)", code)
+
+
+def _internal(study: str, exc: BaseException) -> None:
+    """Exit 3 for an error of the tool itself (not of the input): the message, and the
+    traceback with ``SCALEDSKIN_DEBUG=1``."""
+    import os
+
+    if os.environ.get("SCALEDSKIN_DEBUG"):
+        raise exc
+    _fail(f"internal error while computing the {study} ({type(exc).__name__}: {exc}); this "
+          "is a bug, not your input: please report it with the design file "
+          "(SCALEDSKIN_DEBUG=1 shows the traceback)", EXIT_INTERNAL)
+
+
+def _out_folder(out: Path) -> None:
+    """Check, before any computing, that ``out`` can be made and written (exit 2); it is
+    made when the results are saved."""
+    import os
+
+    text = str(out).strip()
+    if not text or text == "." or out.resolve() == Path(out.resolve().anchor):
+        _fail(f"--out {str(out)!r}: give a folder of its own for the results")
+    if out.exists() and not out.is_dir():
+        _fail(f"--out {out}: is a file, not a folder")
+    parent = out.resolve()
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        _fail(f"--out {out}: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        _fail(f"--out {out}: {parent} is not writable")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -62,12 +107,15 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
         _fail(str(exc))
     if profile_at is not None and not 0 <= profile_at <= to:
         _fail(f"--profile-at {profile_at:g} lies outside the run (0 to --to {to:g})")
+    _out_folder(out)
     with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
         try:
             result = compress(design, to=to, steps=steps,
                               progress=lambda k: bar.update(k - bar.n))
-        except ValueError as exc:
+        except StudyArgumentError as exc:
             _fail(f"--to/--steps: {exc}")
+        except Exception as exc:  # noqa: BLE001 - the tool's own error, said as such
+            _internal("compression", exc)
     save(result, out, profile_at=profile_at)
     f_cr, first = result.critical_force, result.first_contact_delta_L
     click.echo(
@@ -97,14 +145,18 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
 
     try:
         design = load_design(design_file)
+    except DesignError as exc:
+        _fail(str(exc))
+    _out_folder(out)
+    try:
         with tqdm(total=steps, desc="landscape", unit="step", leave=False,
                   disable=quiet) as bar:
             result = landscape(design, end_shortening_star=star, steps=steps,
                                progress=bar.update)
-    except DesignError as exc:
-        _fail(str(exc))
-    except ValueError as exc:
+    except StudyArgumentError as exc:
         _fail(f"--end-shortening-star: {exc}")
+    except Exception as exc:  # noqa: BLE001 - the tool's own error, said as such
+        _internal("landscape", exc)
     save(result, out)
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({'stable' if m.stable else 'unstable'})"
                       for m in result.modes)

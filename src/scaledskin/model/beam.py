@@ -29,7 +29,7 @@ from .rigid import place, pull_back
 __all__ = ["BeamSet", "beam_energy", "beam_energy_gradient_hessian"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _local(x1, y1, t1, x2, y2, t2, l0, c0, s0):
     """Chord length, direction cosines, stretch and local end rotations; ``c0, s0`` the
     cosine and sine of the reference chord angle ``beta0``."""
@@ -41,7 +41,7 @@ def _local(x1, y1, t1, x2, y2, t2, l0, c0, s0):
     return length, c, s, length - l0, t1 - alpha, t2 - alpha
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _element(x, l0, c0, s0, ea, ei, g, h, want_h, v):
     """Energy of one element at node coordinates ``x`` (6,); fills ``g`` (6,) and, when
     ``want_h``, ``h`` (6, 6) = ``V^T C V`` with the rows ``V = [r, z, b1, b2]``; ``v``
@@ -76,7 +76,7 @@ def _element(x, l0, c0, s0, ea, ei, g, h, want_h, v):
     return 0.5 * k_ax * u * u + k_b * (t1 * t1 + t1 * t2 + t2 * t2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def beam_energy(q, l0, beta0, ea, ei):
     """Strain energy of each element.
 
@@ -102,7 +102,7 @@ def beam_energy(q, l0, beta0, ea, ei):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def beam_energy_gradient_hessian(q, l0, beta0, ea, ei):
     """Energy, gradient and consistent tangent of each element.
 
@@ -123,7 +123,7 @@ def beam_energy_gradient_hessian(q, l0, beta0, ea, ei):
     return energy, gradient, hessian
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _ends(q, dofs, offsets, e, x, o):
     """Node coordinates ``x`` (6,) of element ``e`` through the rigid map, and the current
     offsets ``o`` (4,) of its ends."""
@@ -139,7 +139,7 @@ def _ends(q, dofs, offsets, e, x, o):
         o[2 * k], o[2 * k + 1] = ox, oy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _set_energy(q, dofs, offsets, l0, c0, s0, ea, ei):
     total = 0.0
     x, o = np.empty(6), np.empty(4)
@@ -151,7 +151,7 @@ def _set_energy(q, dofs, offsets, l0, c0, s0, ea, ei):
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _set_terms(q, dofs, offsets, l0, c0, s0, ea, ei, want_h):
     n = dofs.shape[0]
     g = np.zeros((n, 6))
@@ -167,7 +167,7 @@ def _set_terms(q, dofs, offsets, l0, c0, s0, ea, ei, want_h):
     return total, g, h
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _set_add(q, dofs, offsets, l0, c0, s0, ea, ei, position, gradient, band):
     """:func:`_set_terms` scattered straight into ``gradient`` (n_dof,) and the lower
     ``band`` (kd + 1, m) at the band ``position`` of each DOF (-1: prescribed); an empty
@@ -254,7 +254,7 @@ class BeamSet:
         return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _max_strain(q, dofs, offsets, l0):
     """The largest axial strain ``|l / l0 - 1|`` over the elements (``l`` the chord)."""
     x, o = np.empty(6), np.empty(4)
@@ -266,7 +266,7 @@ def _max_strain(q, dofs, offsets, l0):
     return worst
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _coordinates(q, dofs, offsets, out):
     o = np.empty(4)
     for e in range(dofs.shape[0]):

@@ -27,7 +27,7 @@ from .probe import _terms as _probe_terms
 __all__ = ["CompiledPotential", "compiled_potential", "potential_energy", "potential_terms"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _contact_energy(data, q):
     (_, _, _, _, _, _, _, _, _, _, body_dofs, poly_ref, poly_length, body_first_poly,
      body_modulus, law, _) = data
@@ -38,7 +38,7 @@ def _contact_energy(data, q):
                                body_modulus, pairs, law[0], law[1], law[2], law[3], law[4])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def potential_energy(data, q):
     """Total potential at ``q`` (force length), contact included."""
     dofs, offsets, l0, c0, s0, ea, ei, probe_dofs, probe_offset, probe_k = data[:10]
@@ -48,7 +48,7 @@ def potential_energy(data, q):
     return total + _contact_energy(data, q)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def potential_terms(data, q, gradient, band):
     """Fill ``gradient`` (zeroed, n_dof) and ``band`` (zeroed, kd + 1, m; empty: no
     tangent). Returns ``(membrane energy, probe energy, contact energy)``; a positive

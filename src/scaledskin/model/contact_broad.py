@@ -18,7 +18,7 @@ __all__ = ["body_boxes", "candidate_pairs"]
 _N_V = 4  # vertices per polygon (the project's scales are rectangles)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def body_boxes(q, body_dofs, poly_ref, body_first_poly):
     """Current axis-aligned box of each body over all its scales' vertices.
 
@@ -47,14 +47,14 @@ def body_boxes(q, body_dofs, poly_ref, body_first_poly):
     return boxes
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _boxes_overlap(box, i, j):
     """:func:`.contact.bounding_boxes_overlap` of rows ``i`` and ``j`` (touching counts)."""
     return (box[i, 0] <= box[j, 2] and box[j, 0] <= box[i, 2]
             and box[i, 1] <= box[j, 3] and box[j, 1] <= box[i, 3])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _argsort(keys):
     """Stable bottom-up merge sort of the indices of ``keys`` (no nan), ``O(n log n)``.
 
@@ -80,7 +80,7 @@ def _argsort(keys):
     return idx
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _sweep(boxes, out):
     """Sort and sweep on ``x_min``; writes pairs ``(min, max)`` into ``out`` while it has room.
 
@@ -110,7 +110,7 @@ def _sweep(boxes, out):
     return count, tests
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def candidate_pairs(boxes):
     """Broad phase: every pair of boxes that overlap, touching included.
 
@@ -134,7 +134,7 @@ def candidate_pairs(boxes):
     return _lexicographic(out[:count].copy(), n)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _lexicographic(pairs, n):
     """Pairs of indices in ``range(n)`` sorted on (first, second): two stable counting
     sorts, least significant key first, ``O(n + len(pairs))``."""
@@ -145,7 +145,7 @@ def _lexicographic(pairs, n):
     return result
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _counting_sort(src, dst, column, n):
     """Rows of ``src`` into ``dst``, stably sorted on ``src[:, column]`` in ``range(n)``."""
     start = np.zeros(n + 1, dtype=np.int64)

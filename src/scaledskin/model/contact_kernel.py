@@ -94,7 +94,7 @@ _MAX_HITS = 2 * _N_V  # penetrating vertices per polygon pair, both directions
 # (the broad phase, boxes and candidate pairs, is in :mod:`.contact_broad`)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _geometry(q, body_dofs, poly_ref, body_first_poly, pairs):
     """Current vertices, unit inward edge normals and boxes of the polygons of the bodies
     that appear in ``pairs`` (other rows are left unset)."""
@@ -129,7 +129,7 @@ def _geometry(q, body_dofs, poly_ref, body_first_poly, pairs):
     return cur, nrm, box
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _penetrations(cur, nrm, pv, pe, into_b, tol, ints, floats, m):
     """:func:`.contact._penetrations` of polygon ``pv``'s vertices into polygon ``pe``.
 
@@ -165,7 +165,7 @@ def _penetrations(cur, nrm, pv, pe, into_b, tol, ints, floats, m):
     return m
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _crossing(cur, nrm, pa, pb, ints, floats, m):
     """:func:`.contact._crossing`: one record at ``m`` for polygons ``pa`` and ``pb`` that
     overlap with no vertex inside the other; returns the new row count (``m`` when an edge
@@ -195,7 +195,7 @@ def _crossing(cur, nrm, pa, pb, ints, floats, m):
     return m + 1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _polygon_pair(cur, nrm, pa, pb, tol, ints, floats, m):
     """The records of polygons ``pa``, ``pb`` at ``m`` (a's vertices into b, b's into a,
     or one crossing record); returns the new row count and whether it is a crossing."""
@@ -208,7 +208,7 @@ def _polygon_pair(cur, nrm, pa, pb, tol, ints, floats, m):
     return m, False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _pair_hits(cur, nrm, box, pairs, k, first, tol, ints, floats, m):
     """Broad and narrow phase over the polygon pairs of candidate pair ``k``
     (:func:`.contact._body_hits`); appends complete records at ``m``, returns the count."""
@@ -226,7 +226,7 @@ def _pair_hits(cur, nrm, box, pairs, k, first, tol, ints, floats, m):
     return m
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _law(delta, length, width, modulus, c1, c2, regularization):
     """Energy, force and stiffness of the regularised law (:func:`.contact._law`), scalar."""
     scale = c1 * width * modulus * length
@@ -246,7 +246,7 @@ def _law(delta, length, width, modulus, c1, c2, regularization):
     return u, f, k
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization):
     if not regularization > 0.0:
         raise ValueError("regularization must be > 0: the power law with C2 < 1 has an "
@@ -265,7 +265,7 @@ def _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization):
                 raise IndexError("body_dofs out of range of q")
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _record_bound(pairs, first):
     bound = 0
     for k in range(pairs.shape[0]):
@@ -277,7 +277,7 @@ def _record_bound(pairs, first):
 # --------------------------------------------------------------------------- kernels
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def contact_energy_only(q, body_dofs, poly_ref, poly_length, body_first_poly, body_modulus,
                         pairs, width, c1, c2, regularization, facing_tolerance):
     """Total contact energy over the candidate pairs, without derivatives.
@@ -318,7 +318,7 @@ def contact_energy_only(q, body_dofs, poly_ref, poly_length, body_first_poly, bo
     return total
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, body_modulus,
                          pairs, width, c1, c2, regularization, facing_tolerance):
     """Contact energy, per-pair gradients and exact Hessians, and the contact records.

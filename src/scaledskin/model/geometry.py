@@ -34,6 +34,8 @@ def arc_points(s: np.ndarray, length: float, curvature: float) -> tuple[np.ndarr
         return s.copy(), np.zeros_like(s), np.zeros_like(s)
     psi = curvature * (s - 0.5 * length)
     psi_end = 0.5 * curvature * length
+    if abs(psi_end) < 1e-8:  # the series, exact to round-off here (and free of underflow)
+        return s.copy(), 0.5 * curvature * ((0.5 * length) ** 2 - (s - 0.5 * length) ** 2), -psi
     x = 0.5 * length + np.sin(psi) / curvature
     # product form of cos(psi) - cos(psi_end): accurate for tiny curvatures
     y = 2.0 * np.sin(0.5 * (psi_end + psi)) * np.sin(0.5 * (psi_end - psi)) / curvature

@@ -20,7 +20,7 @@ from .tangent import LayoutCache
 __all__ = ["ProbeSpring", "with_probe"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _terms(q, dofs, offset, k, want_h):
     _, y, ox, oy = place(q[dofs[0]], q[dofs[1]], q[dofs[2]], offset[0], offset[1])
     stretch = y - q[dofs[3]]

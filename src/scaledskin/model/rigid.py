@@ -18,7 +18,7 @@ from numba import njit
 __all__ = ["place", "place_points", "pull_back"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def place(x, y, theta, ox0, oy0):
     """Current point of the rigid map.
 
@@ -41,7 +41,7 @@ def place(x, y, theta, ox0, oy0):
     return x + ox, y + oy, ox, oy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def place_points(q, dofs, offsets):
     """:func:`place` for many points: ``dofs`` (k, 3) their bodies' ``(X, Y, Theta)`` DOFs
     in ``q``, ``offsets`` (k, 2) their reference offsets (length). Returns (k, 2) current
@@ -54,7 +54,7 @@ def place_points(q, dofs, offsets):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pull_back(g, h, col, ox, oy):
     """Chain rule of :func:`place`, in place, for one point of an element.
 

@@ -143,7 +143,7 @@ class LayoutCache:
         return found
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def add_terms(dofs, g_e, h_e, position, gradient, band):
     """Scatter element gradients into ``gradient`` (n_dof,) and, when ``h_e`` is not empty,
     the free-free Hessian entries into the lower ``band`` (kd + 1, m)."""

@@ -22,7 +22,7 @@ __all__ = ["CONVERGED", "HANDOVER", "NOT_CONVERGED", "band_cholesky", "band_solv
 CONVERGED, NOT_CONVERGED, HANDOVER = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_cholesky(factor):
     """Cholesky of the lower band ``factor`` (kd + 1, m) in place; 0, or the 1-based column
     whose pivot is not positive (NaN included). Right-looking: each column, once scaled,
@@ -46,7 +46,7 @@ def band_cholesky(factor):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_solve(factor, rhs):
     """``A^-1 rhs`` from :func:`band_cholesky`'s factor; a new (m,) array."""
     kd = factor.shape[0] - 1
@@ -67,7 +67,7 @@ def band_solve(factor, rhs):
 
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _band_matvec(band, x):
     kd1, n = band.shape
     y = band[0] * x
@@ -78,7 +78,7 @@ def _band_matvec(band, x):
     return y
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _factor_shifted(band, shift):
     """The Cholesky factor of ``A - shift I`` and its info (0: positive definite)."""
     kd1, n = band.shape
@@ -89,7 +89,7 @@ def _factor_shifted(band, shift):
     return factor, band_cholesky(factor)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _bracket(band):
     """``(low, high, factor)``: ``A - low I`` positive definite (``factor`` its Cholesky),
     ``A - high I`` not, and ``high - low <= 1e-2 |low|`` or so: the lowest eigenvalue lies
@@ -155,7 +155,7 @@ def _bracket(band):
     return low, high, factor, True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lowest_eigenpair(band, max_iterations):
     """Lowest eigenvalue and unit eigenvector of the symmetric lower ``band`` by inverse
     iteration about a shift just below it (:func:`_bracket`), then *verified*:

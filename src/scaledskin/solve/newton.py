@@ -136,7 +136,7 @@ def _direction(tangent, rhs: np.ndarray, scale: np.ndarray, descend: bool):
     return linalg.solve_indefinite(tangent, rhs), False, False
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _measures(gradient, is_free, free, scale, energy_scale, q, diagonal, tolerance):
     """Load level ``W``, the largest scaled residual ``|g_i| s_i / W`` on the free DOFs, and
     whether every one is within its allowance: the tolerance, or the round-off floor
@@ -233,7 +233,7 @@ def _diagonal(tangent) -> np.ndarray:
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def scaled_residual(gradient, free, scale, level):
     """Largest scaled residual ``|g_i| s_i / W`` over the free DOFs, for a given load level
     ``W`` (the line search keeps the start's); shared with the compiled Newton solve."""

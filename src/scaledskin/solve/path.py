@@ -77,7 +77,7 @@ def _leave_unstable(problem, result, settings):
     return result, False
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _extrapolations(q0, q1, q2, t0, t1, t2, t):
     """The secant through (t1, q1), (t2, q2) and the parabola through all three, at ``t``;
     returns the parabola where it corrects the secant by at most half the secant's move

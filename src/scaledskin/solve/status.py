@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from enum import StrEnum
 
-__all__ = ["Status", "StudyFailed"]
+__all__ = ["Status", "StudyArgumentError", "StudyFailed"]
 
 
 class Status(StrEnum):
@@ -20,7 +20,8 @@ class Status(StrEnum):
     STEP_LIMIT = "step_limit"
     """the path used up its budget of steps (or step cuts) before the end"""
     JAMMED = "jammed"
-    """a landscape probe could not carry the strip on (contact forces without bound)"""
+    """a landscape's probe could not carry the strip to the mirrored mode I without crossing
+    one of the design's limits: a verdict on the design, not a failure"""
     DIVERGED = "diverged"
     """Newton found no equilibrium even after the step was cut ``max_cuts`` times"""
     NONFINITE = "nonfinite"
@@ -31,6 +32,11 @@ class Status(StrEnum):
     @property
     def ok(self) -> bool:
         return self is Status.CONVERGED
+
+
+class StudyArgumentError(ValueError):
+    """An argument of a study (not of the design) out of its range, e.g. ``to`` beyond the
+    membrane length; the message names the argument."""
 
 
 class StudyFailed(RuntimeError):

@@ -20,7 +20,7 @@ from ..model.energy import energy, evaluate
 from ..solve.newton import SolverSettings
 from ..solve.path import PathResult, follow_path
 from ..solve.problem import Problem
-from ..solve.status import Status, StudyFailed
+from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .fast_newton import CompiledNewton
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
 
@@ -212,16 +212,18 @@ def compress(design: Design, to: float, steps: int = 100,
     CompressionResult
     """
     if not (np.isfinite(to) and 0 < to < design.membrane.length):
-        raise ValueError(
+        raise StudyArgumentError(
             f"end shortening `to` = {to!r} must be a positive number below the membrane "
             f"length {design.membrane.length:g}"
         )
     if int(steps) < 1:
-        raise ValueError(f"`steps` = {steps!r} must be at least 1")
+        raise StudyArgumentError(f"`steps` = {steps!r} must be at least 1")
     settings = settings or SolverSettings()
-    model = build_model(design)
-    targets = np.linspace(0.0, to, int(steps) + 1)
-    path = follow_path(compression_problem(model), model.q_ref, targets, settings, progress)
+    with np.errstate(under="ignore"):  # gradual underflow to zero is never an error here
+        model = build_model(design)
+        targets = np.linspace(0.0, to, int(steps) + 1)
+        path = follow_path(compression_problem(model), model.q_ref, targets, settings,
+                           progress)
     result = _result(design, model, path, to, steps, settings)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)

@@ -40,7 +40,7 @@ from ..solve.newton import MAX_STEP, NewtonResult, _measures, scaled_residual
 __all__ = ["CompiledNewton", "newton_kernel"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _evaluate(data, q, n, kd, m):
     gradient = np.zeros(n)
     band = np.zeros((m, kd + 1)).T  # Fortran order, as the Python path stores it
@@ -48,7 +48,7 @@ def _evaluate(data, q, n, kd, m):
     return parts, gradient, band
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _shifted_step(band, rhs, s):
     """:func:`scaledskin.solve.newton.shifted_step` on the tangent scaled by ``s`` (the
     free DOFs' scales), with the step scaled back: ``s (S A S + mu I)^-1 (s rhs)``, ``mu =
@@ -80,7 +80,7 @@ def _shifted_step(band, rhs, s):
     return s * step
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def newton_kernel(data, q0, free, is_free, scale, energy_scale, kd, m,
                   tolerance, increment_tolerance, max_iterations, line_search_steps,
                   max_step, descend):

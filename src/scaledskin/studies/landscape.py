@@ -33,7 +33,7 @@ from ..solve import linalg
 from ..solve.newton import SolverSettings, newton
 from ..solve.path import follow_path
 from ..solve.problem import Problem
-from ..solve.status import Status, StudyFailed
+from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .compression import CompressionResult, compress, compression_problem
 from .observables import classify_mode, limit_values
 
@@ -339,7 +339,8 @@ def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None)
 def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
               reach: float = 1.4, settings: SolverSettings | None = None,
               progress=None) -> LandscapeResult:
-    """Probe the energy landscape of a design at ``delta_L* = end_shortening_star``.
+    """Probe the energy landscape of a design at ``delta_L* = end_shortening_star``
+    (gradual underflow to zero is never an error here).
 
     Parameters
     ----------
@@ -355,8 +356,17 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     progress : callable, optional
         Called with 1 after each probe step (about ``steps`` calls in all).
     """
+    with np.errstate(under="ignore"):
+        return _landscape(design, end_shortening_star, steps, reach, settings, progress)
+
+
+def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
+               reach: float = 1.4, settings: SolverSettings | None = None,
+               progress=None) -> LandscapeResult:
+    """The body of :func:`landscape`."""
     if not 0 < end_shortening_star < 0.5:
-        raise ValueError(f"end_shortening_star = {end_shortening_star!r} must lie in (0, 0.5)")
+        raise StudyArgumentError(f"end_shortening_star = {end_shortening_star!r} must lie in "
+                                 "(0, 0.5)")
     settings = settings or PROBE_SETTINGS
     length = design.membrane.length
     delta_l = end_shortening_star * length

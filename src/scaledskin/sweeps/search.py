@@ -31,7 +31,6 @@ design, though its sampler does not retrace the stopped run's exact sequence.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +39,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from ..design import DesignError, read_toml
 from ..model.layout import coverage
 from .run import commit, tasks_of
 from .spec import WHOLE_PARAMETERS, SweepError, SweepSpec, _applier, sweep_from_dict
@@ -180,11 +180,9 @@ def load_search(path: str | Path) -> SearchSpec:
     """Read and validate a TOML search file (raises :class:`~.spec.SweepError`)."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SweepError(f"{path}: cannot read the search file ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepError(f"{path}: not valid TOML ({exc})") from None
+        data = read_toml(path, "search")
+    except DesignError as exc:
+        raise SweepError(str(exc)) from None
     data.setdefault("name", path.stem)
     return search_from_dict(data, source=str(path), root=path.parent)
 

@@ -32,7 +32,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,7 +40,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..design import Design, DesignError, design_from_dict, load_design
+from ..design import Design, DesignError, design_from_dict, load_design, read_toml
 
 __all__ = ["PARAMETERS", "Point", "StudySpec", "SweepError", "SweepSpec", "design_id",
            "load_sweep", "sweep_from_dict"]
@@ -403,12 +402,8 @@ def load_sweep(path: str | Path) -> SweepSpec:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SweepError(f"{path}: cannot read the sweep file ({exc})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepError(f"{path}: not valid TOML ({exc})") from None
+        data = read_toml(path, "sweep")
+    except DesignError as exc:
+        raise SweepError(str(exc)) from None
     data.setdefault("name", path.stem)
     return sweep_from_dict(data, source=str(path), root=path.parent)
