@@ -61,3 +61,35 @@ def test_json_is_sorted_and_safe(tmp_path):
     path = write_json(tmp_path / "s.json", {"b": np.float64("nan"), "a": (np.int64(2), 1.5)})
     assert json.loads(path.read_text(encoding="utf-8")) == {"a": [2, 1.5], "b": None}
     assert path.read_text(encoding="utf-8").index('"a"') < path.read_text().index('"b"')
+
+
+def test_a_rerun_leaves_no_file_of_the_previous_run(tmp_path):
+    """The previous run's summary goes first and the files it listed that this run does not
+    write (here the curvature profile) go too; the new summary, written last, lists this
+    run's files."""
+    import scaledskin
+
+    strip = scaledskin.load_design(Path(__file__).resolve().parents[2] / "examples"
+                                   / "paper_strip.toml")
+    result = scaledskin.compress(strip, to=2.0, steps=10)
+    scaledskin.save(result, tmp_path, profile_at=1.0)
+    assert (tmp_path / "curvature.csv").exists()
+    scaledskin.save(result, tmp_path)  # no profile this time
+    assert not (tmp_path / "curvature.csv").exists()
+    assert not (tmp_path / "hinge_curvature.csv").exists()
+    summary = json.loads((tmp_path / "summary.json").read_text(encoding="utf-8"))
+    assert summary["files"] == sorted(p.name for p in tmp_path.iterdir()
+                                      if p.name != "summary.json")
+    assert not list(tmp_path.glob(".*.partial"))  # no temporary file is left
+
+
+def test_an_atomic_write_that_fails_leaves_the_old_file(tmp_path):
+    from scaledskin.face.io import atomic
+
+    target = tmp_path / "a.csv"
+    target.write_text("old", encoding="utf-8")
+    with pytest.raises(RuntimeError), atomic(target) as partial:
+        partial.write_text("half", encoding="utf-8")
+        raise RuntimeError("killed half way")
+    assert target.read_text(encoding="utf-8") == "old"
+    assert not list(tmp_path.glob(".*.partial"))

@@ -9,6 +9,8 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +20,7 @@ from .._version import __version__
 from ..studies.compression import CompressionResult
 from ..studies.landscape import LandscapeResult
 
-__all__ = ["save", "save_compression", "save_landscape", "write_csv", "write_json"]
+__all__ = ["atomic", "save", "save_compression", "save_landscape", "write_csv", "write_json"]
 
 
 def save(result: CompressionResult | LandscapeResult, directory: str | Path,
@@ -59,22 +61,59 @@ def _clean(value: Any) -> Any:
     return value
 
 
+@contextmanager
+def atomic(path: Path):
+    """Yield a temporary path beside ``path``; on success it is renamed to ``path`` (one
+    ``os.replace``), so no file is ever seen cut short under its final name. On failure the
+    temporary file is removed."""
+    path = Path(path)
+    partial = path.with_name(f".{path.name}.partial")
+    try:
+        yield partial
+        os.replace(partial, path)
+    finally:
+        if partial.exists():
+            partial.unlink()
+
+
 def write_json(path: Path, data: dict[str, Any]) -> Path:
-    """Write ``data`` as indented JSON with sorted keys (stable across runs)."""
-    path.write_text(json.dumps(_clean(data), indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    """Write ``data`` as indented JSON with sorted keys (stable across runs), atomically."""
+    with atomic(path) as partial:
+        partial.write_text(json.dumps(_clean(data), indent=2, sort_keys=True) + "\n",
+                           encoding="utf-8")
     return path
 
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
-    """Write equal-length columns; floats with 12 significant digits (reproducible text)."""
+    """Write equal-length columns; floats with 12 significant digits (reproducible text),
+    atomically."""
     names = list(columns)
     rows = zip(*(np.asarray(columns[n]) for n in names), strict=True)
-    with path.open("w", newline="", encoding="utf-8") as handle:
+    with atomic(path) as partial, partial.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(names)
         for row in rows:
             writer.writerow([_format(v) for v in row])
     return path
+
+
+def _begin(directory: Path, summary_name: str) -> None:
+    """Start a run's files in ``directory``: the previous run's summary goes first (so a
+    run stopped half way never leaves it beside this run's files), then the files it listed
+    that this run may not write again."""
+    directory.mkdir(parents=True, exist_ok=True)
+    summary = directory / summary_name
+    if not summary.exists():
+        return
+    try:
+        previous = json.loads(summary.read_text(encoding="utf-8")).get("files", [])
+    except (OSError, ValueError, AttributeError):
+        previous = []
+    summary.unlink()
+    for name in previous:
+        stale = directory / str(name)
+        if stale.parent == directory and stale.is_file():
+            stale.unlink()
 
 
 def _format(value: Any) -> str:
@@ -155,23 +194,25 @@ def save_compression(result: CompressionResult, directory: str | Path,
     from . import plot  # matplotlib only when a figure is drawn
 
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    write_csv(directory / "compression.csv", compression_columns(result))
-    write_csv(directory / "contacts.csv", contact_columns(result))
+    _begin(directory, "summary.json")
+    written = [write_csv(directory / "compression.csv", compression_columns(result)),
+               write_csv(directory / "contacts.csv", contact_columns(result))]
     summary = compression_summary(result)
     if profile_at is not None and len(result.states):
         index = result.state_index(profile_at)
         profile = result.curvature_at(profile_at)
         hinges = result.hinge_curvatures_at(profile_at)
-        write_csv(directory / "curvature.csv", profile)
-        write_csv(directory / "hinge_curvature.csv", hinges)
-        plot.curvature(profile, hinges, result.end_shortening[index],
-                       directory / "curvature.png")
+        written += [write_csv(directory / "curvature.csv", profile),
+                    write_csv(directory / "hinge_curvature.csv", hinges),
+                    plot.curvature(profile, hinges, result.end_shortening[index],
+                                   directory / "curvature.png")]
         summary["profile_delta_L"] = float(result.end_shortening[index])
-    write_json(directory / "summary.json", summary)
     if len(result.end_shortening):
-        plot.compression_curve(result, directory / "compression.png")
-        plot.shapes(result, directory / "shapes.png")
+        written += [plot.compression_curve(result, directory / "compression.png"),
+                    plot.shapes(result, directory / "shapes.png")]
+    # last: the summary says the run is complete, and which files are its own
+    summary["files"] = sorted(p.name for p in written)
+    write_json(directory / "summary.json", summary)
     return directory
 
 
@@ -233,10 +274,12 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
     from . import plot  # matplotlib only when a figure is drawn
 
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    write_csv(directory / "landscape.csv", landscape_columns(result))
-    write_json(directory / "modes.json", landscape_summary(result))
+    _begin(directory, "modes.json")
+    written = [write_csv(directory / "landscape.csv", landscape_columns(result))]
     if len(result.delta_T_star):
-        plot.landscape_curves([result], directory / "landscape.png")
-        plot.mode_shapes(result, directory / "shapes.png")
+        written += [plot.landscape_curves([result], directory / "landscape.png"),
+                    plot.mode_shapes(result, directory / "shapes.png")]
+    summary = landscape_summary(result)  # last: the run is complete, these are its files
+    summary["files"] = sorted(p.name for p in written)
+    write_json(directory / "modes.json", summary)
     return directory

@@ -97,8 +97,14 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
         fig.colorbar(scatter, ax=list(axes[0]), label="mode II barrier (U0)", shrink=0.9)
     if facet and title:
         fig.suptitle(title, fontsize=10)
-    fig.savefig(path, dpi=130, bbox_inches="tight")
-    plt.close(fig)
+    from .io import atomic
+
+    try:
+        with atomic(Path(path)) as partial:
+            fig.savefig(partial, dpi=130, bbox_inches="tight",
+                        format=Path(path).suffix.lstrip(".") or "png")
+    finally:
+        plt.close(fig)
     return path
 
 

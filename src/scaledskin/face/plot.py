@@ -24,9 +24,16 @@ __all__ = ["compression_curve", "curvature", "draw_state", "landscape_curves", "
 
 
 def _save(fig, path: Path) -> Path:
+    """Save atomically (a temporary file renamed): no figure is seen cut short."""
+    from .io import atomic
+
+    path = Path(path)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    try:
+        with atomic(path) as partial:
+            fig.savefig(partial, dpi=130, format=path.suffix.lstrip(".") or "png")
+    finally:
+        plt.close(fig)
     return path
 
 
