@@ -381,3 +381,24 @@ def test_an_out_folder_that_cannot_be_written_is_refused_before_computing(tmp_pa
         result = run("compress", STRIP, "--to", "2", "--steps", "5", "--out", out)
         assert result.exit_code == 2, out
         assert "--out" in result.stderr
+
+
+def test_sigterm_ends_a_compression_as_interrupted_with_its_files(tmp_path):
+    """SIGTERM (a scheduler's kill, a closed terminal) is Ctrl-C: the study ends
+    ``interrupted``, what was reached is written, the exit code is 130."""
+    import signal
+    import time
+
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "scaledskin.face.cli", "compress",
+                             str(ROOT / "examples" / "paper_experiment.toml"), "--to", "6",
+                             "--steps", "100000", "--out", str(out), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(4.0)  # imports, compiled kernels loaded, some steps taken
+    proc.send_signal(signal.SIGTERM)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["status"] == "interrupted"
+    assert summary["converged_states"] >= 1
+    assert (out / "compression.csv").is_file()

@@ -254,3 +254,31 @@ def test_a_path_that_stalls_below_round_off_ends_diverged():
     assert result.status is Status.DIVERGED
     assert "round-off" in result.message
     assert result.points[-1].t == pytest.approx(1.0, abs=1e-12) and result.points[-1].t < 1.0
+
+
+def test_a_stop_request_ends_the_path_interrupted_with_its_states():
+    from scaledskin.solve.path import clear_stop, request_stop
+
+    calls = []
+    problem = _smooth()
+    real = problem.evaluate
+
+    def evaluate(q, with_hessian=True):
+        calls.append(q[0])
+        if len(calls) == 30:  # a signal arrives half way
+            assert request_stop() is False
+        return real(q, with_hessian)
+
+    import dataclasses
+
+    try:
+        result = follow_path(dataclasses.replace(problem, evaluate=evaluate), np.zeros(2),
+                             TARGETS, SolverSettings())
+        assert result.status is Status.INTERRUPTED and "signal" in result.message
+        assert 1 < len(result.points) < len(TARGETS)
+        assert all(_on_path(p) for p in result.points)
+        assert request_stop() is True  # the request stands until cleared
+    finally:
+        clear_stop()
+    assert follow_path(problem, np.zeros(2), TARGETS, SolverSettings()).status is \
+        Status.CONVERGED

@@ -88,6 +88,24 @@ def main() -> None:
     """Buckling, folding and jamming of soft membranes covered with rigid scales."""
 
 
+def _stop_on_signals() -> None:
+    """SIGINT (Ctrl-C) and SIGTERM ask the running study to stop at its next step (status
+    ``interrupted``, what was reached is written); a second signal stops at once. A flag,
+    not an exception: a signal that raised inside a compiled kernel would corrupt the call."""
+    import signal
+
+    from ..solve.path import clear_stop, request_stop
+
+    clear_stop()
+
+    def handler(signum, frame):
+        if request_stop():  # already asked once: stop now
+            raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+
+
 @main.command("compress")
 @click.argument("design_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--to", "to", type=float, required=True, help="final end shortening delta_L")
@@ -108,6 +126,7 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
     if profile_at is not None and not 0 <= profile_at <= to:
         _fail(f"--profile-at {profile_at:g} lies outside the run (0 to --to {to:g})")
     _out_folder(out)
+    _stop_on_signals()
     with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
         try:
             result = compress(design, to=to, steps=steps,
@@ -148,6 +167,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
     except DesignError as exc:
         _fail(str(exc))
     _out_folder(out)
+    _stop_on_signals()
     try:
         with tqdm(total=steps, desc="landscape", unit="step", leave=False,
                   disable=quiet) as bar:

@@ -21,6 +21,7 @@ from ..paper.figures import BARE_FIGURES, Figure
 from ..paper.figures import FIGURES as STUDIES
 from ..paper.findings import Finding
 from ..paper.tolerances import resolved
+from ..sweeps.workers import watch_parent
 from . import plot
 from .io import save
 from .report import Report, write_report
@@ -107,7 +108,9 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     bond = None
     # each study is a pure function of its designs: run them side by side, one per core;
     # the worker writes its own files, so its results (models, states) never need pickling
-    with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names)))) as pool:
+    # each worker watches this process and exits when it dies (SIGKILL included)
+    with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names))),
+                             initializer=watch_parent, initargs=(os.getpid(),)) as pool:
         futures = {pool.submit(run_study, name, out, None, tolerances): (name, False)
                    for name in names}
         if calibrated:

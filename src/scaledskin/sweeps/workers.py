@@ -28,7 +28,8 @@ from concurrent.futures.process import BrokenProcessPool
 from .._version import __version__
 from .record import CRASHED, Record, Task, compute
 
-__all__ = ["DaskCluster", "InProcess", "LocalPool", "default_workers", "make_backend"]
+__all__ = ["DaskCluster", "InProcess", "LocalPool", "default_workers", "make_backend",
+           "watch_parent"]
 
 #: seconds to wait for a Dask scheduler to answer
 CONNECT_TIMEOUT = 30.0
@@ -63,7 +64,7 @@ class InProcess:
         pass
 
 
-def _watch_parent(parent: int) -> None:
+def watch_parent(parent: int) -> None:
     """In a worker: exit as soon as the process that started the pool is gone."""
 
     def watch():
@@ -89,7 +90,7 @@ class LocalPool:
     def _new_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers,
                                    mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_watch_parent, initargs=(os.getpid(),))
+                                   initializer=watch_parent, initargs=(os.getpid(),))
 
     def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
         pending = list(tasks)[::-1]  # pop() from the end keeps the grid's order
