@@ -78,3 +78,12 @@ def test_knee_detection_on_a_synthetic_bilinear_curve():
     f = np.minimum(2.0 * d, 0.5 + 0.1 * (d - 0.25))
     assert critical_force(d, f) == pytest.approx(0.5, rel=1e-9)
     assert critical_force(d, 2.0 * d) is None
+
+
+@pytest.mark.parametrize("steps", [1, 2, 3, 5, 100])
+def test_the_strip_ends_on_its_imperfections_side_at_any_step_count(paper_strip, steps):
+    # kappa* = +1e-4 bows the stress-free strip toward +y: mode I must bow the same way
+    # however coarse the steps (a single 10 mm step crosses the bifurcation inside it)
+    result = scaledskin.compress(paper_strip, to=10.0, steps=steps)
+    assert result.status == "converged"
+    assert result.mid_deflection[-1] > 10.0  # mm; the mode I bow at 10 mm is 13.2 mm

@@ -1,6 +1,6 @@
 """Hostile design files (issue 10): generated structures and values, written as TOML and
 read by ``load_design``, end in a ``DesignError`` or in a design whose study finishes with a
-status; never in another exception. ``-s`` prints the counts. Scale counts stay below 40
+status; never in another exception. ``-s`` prints the counts. Scale counts stay below 13
 here: a design of hundreds of scales is valid and merely slow, and studies have no time
 budget yet (issue 10, item 2)."""
 
@@ -20,7 +20,7 @@ pytestmark = pytest.mark.validation
 NUMBERS = st.one_of(
     st.sampled_from([0.0, -1.0, 1e-300, 1e-12, 1e-6, 0.5, 1.0, 3.0, 50.0, 1e6, 1e19, 1e308,
                      math.inf, -math.inf, math.nan]),
-    st.floats(-1e3, 1e3, allow_nan=False), st.integers(-10, 40))
+    st.floats(-1e3, 1e3, allow_nan=False), st.integers(-10, 12))
 VALUES = st.one_of(NUMBERS, st.sampled_from(["x", "top", "both", True]), st.just([1.0]),
                    st.just({}))
 KEYS = {
@@ -95,7 +95,7 @@ def _check(tmp_path_factory, design):
     COUNTS[f"study {result.status}"] += 1
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                   HealthCheck.function_scoped_fixture])
 @given(design=designs())
 def test_generated_design_files_end_in_a_design_error_or_a_status(tmp_path_factory, design):

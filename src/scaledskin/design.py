@@ -283,7 +283,8 @@ class Design(_Frozen):
         length = self.membrane.length
         segments = 1 + sum((g.count if g.count is not None else len(g.positions or ()))
                            for g in self.scales)
-        estimate = max(length / self.element_length_limit,
+        estimate = max(length / self.element_length_limit if self.element_length_limit > 0
+                       else math.inf,
                        segments * self.mesh.elements_per_segment)
         if not estimate <= self.mesh.max_elements:
             raise ValueError(
@@ -302,14 +303,18 @@ class Design(_Frozen):
         m = self.membrane
         # a number squared must stay finite: far inside the 1e308 of double precision
         big, small = 1e150, 1e-150
-        terms = {"E A": m.axial_stiffness, "E I": m.bending_stiffness, "L_m": m.length,
-                 "E I / L_m^2": m.bending_stiffness / m.length**2 if m.length < big else 0.0}
+        def ratio(a: float, b: float) -> float:  # 0 (out of range) where b vanishes
+            return a / b if b != 0.0 else 0.0
+
+        terms = {"L_m": m.length, "E A": m.axial_stiffness, "E I": m.bending_stiffness,
+                 "E I / L_m^2": ratio(m.bending_stiffness, m.length * m.length)}
         for group in self.scales:
             terms["E_ct w t"] = group.contact_modulus * m.width * group.thickness
         if self.bond is not None:
             b = self.bond
-            terms["bond E_b w / h_b"] = (b.modulus_for(m) * m.width / b.thickness_for(m))
-            terms["bond G_b w / h_b"] = (b.shear_modulus_for(m) * m.width / b.thickness_for(m))
+            terms["bond E_b w / h_b"] = ratio(b.modulus_for(m) * m.width, b.thickness_for(m))
+            terms["bond G_b w / h_b"] = ratio(b.shear_modulus_for(m) * m.width,
+                                              b.thickness_for(m))
         for name, value in terms.items():
             if not (small < abs(value) < big):
                 raise ValueError(

@@ -132,6 +132,15 @@ def _predict(history: list[PathPoint], t: float, kind: str) -> np.ndarray:
     return _extrapolations(p0.q, p1.q, p2.q, p0.t, p1.t, p2.t, t)
 
 
+def _flipped(problem, q_before: np.ndarray, result, settings) -> bool:
+    """Whether a step that started unstable ended on the other side of the problem's
+    ``bias`` (the imperfection) than the state it started from."""
+    if problem.bias is None or not (settings.stability_check and result.started_unstable):
+        return False
+    bias = problem.bias(q_before)
+    return float(q_before @ bias) >= 0.0 > float(result.q @ bias)
+
+
 def _contact_count(evaluation) -> int:
     count = getattr(evaluation, "n_contacts", None)
     return len(evaluation.contacts) if count is None else count
@@ -204,6 +213,11 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if not budget.spend(result):
                 return end(Status.STEP_LIMIT, f"step budget spent near t = {t:.6g} "
                            f"({settings.max_solves_per_step} solves per step)")
+            if result.converged and _flipped(problem, points[-1].q, result, settings):
+                # a bifurcation crossed inside this one step, and Newton's descent left it on
+                # the side opposite the imperfection's: a shorter step lets the imperfection
+                # decide, as it does on a path of small steps
+                result = result._replace(converged=False)
             if not result.converged:
                 state["cuts"], consecutive, h = state["cuts"] + 1, consecutive + 1, 0.5 * h
                 cuts_here += 1
