@@ -39,10 +39,9 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..design import DesignError, read_toml
 from ..model.layout import coverage
 from .run import commit, tasks_of
-from .spec import WHOLE_PARAMETERS, SweepError, SweepSpec, _applier, sweep_from_dict
+from .spec import WHOLE_PARAMETERS, SweepError, SweepSpec, _applier, read_spec, sweep_from_dict
 from .store import open_store
 from .workers import make_backend
 
@@ -178,13 +177,7 @@ def search_from_dict(data: dict, source: str = "search", root: Path | None = Non
 
 def load_search(path: str | Path) -> SearchSpec:
     """Read and validate a TOML search file (raises :class:`~.spec.SweepError`)."""
-    path = Path(path)
-    try:
-        data = read_toml(path, "search")
-    except DesignError as exc:
-        raise SweepError(str(exc)) from None
-    data.setdefault("name", path.stem)
-    return search_from_dict(data, source=str(path), root=path.parent)
+    return read_spec(path, "search", search_from_dict)
 
 
 @dataclass(frozen=True)

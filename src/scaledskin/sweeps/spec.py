@@ -403,10 +403,16 @@ def load_sweep(path: str | Path) -> SweepSpec:
     SweepError
         The file cannot be read, is not TOML, or describes a sweep that cannot run.
     """
+    return read_spec(path, "sweep", sweep_from_dict)
+
+
+def read_spec(path: str | Path, what: str, parse):
+    """A sweep or search file: read safely (:func:`~scaledskin.design.read_toml`), named
+    after the file unless it names itself, then ``parse(data, source=, root=)``."""
     path = Path(path)
     try:
-        data = read_toml(path, "sweep")
+        data = read_toml(path, what)
     except DesignError as exc:
         raise SweepError(str(exc)) from None
     data.setdefault("name", path.stem)
-    return sweep_from_dict(data, source=str(path), root=path.parent)
+    return parse(data, source=str(path), root=path.parent)
