@@ -10,6 +10,8 @@ findings, reported in ``report.md``.
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 from collections import Counter
 from pathlib import Path
@@ -54,8 +56,6 @@ def _fail_unless_converged(study: str, result) -> None:
 def _internal(study: str, exc: BaseException) -> None:
     """Exit 3 for an error of the tool itself (not of the input): the message, and the
     traceback with ``SCALEDSKIN_DEBUG=1``."""
-    import os
-
     if os.environ.get("SCALEDSKIN_DEBUG"):
         raise exc
     _fail(f"internal error while computing the {study} ({type(exc).__name__}: {exc}); this "
@@ -66,8 +66,6 @@ def _internal(study: str, exc: BaseException) -> None:
 def _out_folder(out: Path) -> None:
     """Check, before any computing, that ``out`` can be made and written (exit 2); it is
     made when the results are saved."""
-    import os
-
     text = str(out).strip()
     if not text or text == "." or out.resolve() == Path(out.resolve().anchor):
         _fail(f"--out {str(out)!r}: give a folder of its own for the results")
@@ -92,8 +90,6 @@ def _stop_on_signals() -> None:
     """SIGINT (Ctrl-C) and SIGTERM ask the running study to stop at its next step (status
     ``interrupted``, what was reached is written); a second signal stops at once. A flag,
     not an exception: a signal that raised inside a compiled kernel would corrupt the call."""
-    import signal
-
     from ..solve.path import clear_stop, request_stop
 
     clear_stop()

@@ -220,37 +220,30 @@ def _refine(model, probe, lower, upper, settings: SolverSettings):
     length), or None where the force does not vanish continuously between the two (a
     branch switch, a solver failure)."""
     n = model.n_dof
-    ends = {float(lower[n]): lower, float(upper[n]): upper}
+    starts = {float(lower[n]): lower, float(upper[n]): upper}  # probe position -> state
+    solved = {}
 
-    def force(t):
-        start = min(ends.items(), key=lambda item: abs(item[0] - t))[1]
+    def force(t):  # the probe force of the probed equilibrium at t (from the nearest state)
+        start = min(starts.items(), key=lambda item: abs(item[0] - t))[1]
         result = newton(probe, probe.prescribe(start, t), settings)
         if not (result.converged and result.finite):
             raise _NoRoot
-        ends[t] = result.q
-        return float(result.evaluation.gradient[n]), result
+        starts[t], solved[t] = result.q, result
+        return float(result.evaluation.gradient[n])
 
     scale = model.design.membrane.bending_stiffness / model.design.membrane.length**2
-    cache = {}
-
-    def g(t):
-        f, result = force(t)
-        cache[t] = result
-        return f
-
     try:
-        a, b = sorted(ends)
-        fa, fb = g(a), g(b)
-        if fa == 0.0 or fb == 0.0:
-            t = a if fa == 0.0 else b
-        else:
-            if fa * fb > 0.0:
-                return None
-            # an equilibrium's energy is stationary: 1e-9 L_m in position is far below
-            # round-off in energy
-            t = brentq(g, a, b, xtol=1e-9 * model.design.membrane.length, rtol=1e-12,
-                       maxiter=60)
-        result = cache[t] if t in cache else force(t)[1]
+        a, b = sorted(starts)
+        fa, fb = force(a), force(b)
+        if fa * fb > 0.0:
+            return None
+        # an equilibrium's energy is stationary: 1e-9 L_m in position is far below
+        # round-off in energy
+        t = a if fa == 0.0 else b if fb == 0.0 else brentq(
+            force, a, b, xtol=1e-9 * model.design.membrane.length, rtol=1e-12, maxiter=60)
+        if t not in solved:
+            force(t)
+        result = solved[t]
     except (_NoRoot, ValueError, RuntimeError):
         return None
     if abs(result.evaluation.gradient[n]) > 1e-6 * scale:  # a jump, not a zero
