@@ -485,3 +485,35 @@ def test_load_design_invalid_design(tmp_path, text, key, value):
     assert message.startswith(f"{path}: invalid design")
     assert key in message
     assert value in message
+
+
+# --- limits of physical sense, checked up front (issue 10) -------------------------------------
+
+@pytest.mark.parametrize("data, words", [
+    # t^3 of a float power overflows with an exception; the product overflows to inf, which
+    # the range check names
+    (design({**MEMBRANE, "thickness": 1e308}), "outside the range the model computes in"),
+    # c1 L w E_ct = 1e300 x 7.75 x 10 x 3000: a contact force far beyond double precision
+    (design(scales=[UNIFORM], contact={"c1": 1e300}), "contact force scale"),
+    # a membrane as thick as it is long is a block, not a beam
+    (design({**MEMBRANE, "thickness": 50.0}), "slender beam"),
+    (design({**MEMBRANE, "thickness": 11.0}), "L_m >= 5 t_m"),
+    # posts 20 mm tall on 1.3 mm: 15 times thicker than long
+    (design(scales=[{**UNIFORM, "count": 30, "gap": 0.3, "thickness": 20.0}]),
+     "more than 10 times the scale length"),
+    # below 1e-4 Newton stalls at the first touch (the experiment diverges at 1e-6)
+    (design(scales=[UNIFORM], contact={"regularization": 1e-300}), "below 0.0001"),
+    (design(scales=[UNIFORM], contact={"regularization": 1e-6}), "regularization^(c2 - 1)"),
+])
+def test_designs_outside_the_models_physics_are_refused_with_the_reason(data, words):
+    with pytest.raises(DesignError, match=words.replace("(", r"\(").replace(")", r"\)")
+                       .replace("^", r"\^")):
+        design_from_dict(data)
+
+
+def test_the_limits_of_physical_sense_leave_the_paper_designs_valid():
+    # the thickest paper membrane (1.4 of 50) and fig. 10's thickest scales (t* = 0.09 with
+    # nine scales: 4.5 mm on about 5 mm) stay inside the limits
+    design_from_dict(design({**MEMBRANE, "thickness": 10.0}))
+    design_from_dict(design(scales=[{**UNIFORM, "count": 9, "gap": 0.5, "thickness": 4.5}]))
+    design_from_dict(design(scales=[UNIFORM], contact={"regularization": 1e-4}))

@@ -24,11 +24,14 @@ from .design import design_from_dict as design_from_dict
 from .design import load_design as load_design
 from .solve.newton import SolverSettings as SolverSettings
 from .solve.status import Status as Status
+from .solve.status import StudyArgumentError as StudyArgumentError
 from .solve.status import StudyFailed as StudyFailed
 from .studies.compression import CompressionResult as CompressionResult
 from .studies.compression import compress as compress
 from .studies.landscape import LandscapeResult as LandscapeResult
 from .studies.landscape import landscape as landscape
+from .studies.size import StudyTooLarge as StudyTooLarge
+from .studies.size import estimate_size as estimate_size
 from .sweeps.run import sweep as sweep
 from .sweeps.spec import load_sweep as load_sweep
 from .sweeps.store import open_store as open_store

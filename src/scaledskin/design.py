@@ -41,6 +41,12 @@ __all__ = [
 ]
 
 
+#: the least ratio of membrane length to thickness (beam theory holds for slender members)
+MIN_SLENDERNESS = 5.0
+#: the most a scale may be thicker than long
+MAX_SCALE_ASPECT = 10.0
+
+
 class DesignError(ValueError):
     """A design that cannot be simulated; the message names the key, the value and the fix."""
 
@@ -78,7 +84,9 @@ class Membrane(_Frozen):
     @property
     def bending_stiffness(self) -> float:
         """``E I``, force times length squared."""
-        second_moment = self.second_moment or self.width * self.thickness**3 / 12.0
+        # products, not powers: a float power that overflows raises instead of giving inf
+        t = self.thickness
+        second_moment = self.second_moment or self.width * t * t * t / 12.0
         return self.modulus * second_moment
 
     @property
@@ -182,6 +190,21 @@ class Contact(_Frozen):
     c2: Annotated[float, _Number, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] = 0.23
     regularization: Annotated[float, _Number, Field(gt=0, lt=0.1, allow_inf_nan=False,
                                                  strict=True)] = 1e-2
+
+    @field_validator("regularization")
+    @classmethod
+    def _resolvable(cls, value: float) -> float:
+        if value < MIN_REGULARIZATION:
+            raise ValueError(
+                f"regularization = {value:g} is below {MIN_REGULARIZATION:g}: the stiffness "
+                "at first touch grows as regularization^(c2 - 1), and below 1e-4 Newton "
+                "stalls at the first contact (the paper's experiment diverges there at 1e-6); "
+                f"give {MIN_REGULARIZATION:g} or more (results agree from 1e-2 to 1e-4)")
+        return value
+
+
+#: the smallest contact regularisation (a fraction of the scale length) Newton resolves
+MIN_REGULARIZATION = 1e-4
 
 
 class Bond(_Frozen):
@@ -294,7 +317,27 @@ class Design(_Frozen):
                 f"`mesh.max_elements` = {self.mesh.max_elements}; give a longer "
                 "`mesh.max_element_length`, or raise `mesh.max_elements` to mesh that finely")
         check_layout(self)
+        self._proportions_make_sense()
         return self
+
+    def _proportions_make_sense(self) -> None:
+        """Shapes the model's physics covers: a slender membrane (beam theory), scales not
+        far thicker than long."""
+        m = self.membrane
+        if m.length < MIN_SLENDERNESS * m.thickness:
+            raise ValueError(
+                f"`membrane.thickness` = {m.thickness:g} against `membrane.length` = "
+                f"{m.length:g}: the membrane is modelled as a slender beam, which needs "
+                f"L_m >= {MIN_SLENDERNESS:g} t_m; a membrane this thick is a block that beam "
+                "theory does not describe. Give a thinner or longer membrane")
+        for i, group in enumerate(self.scales):
+            length = group.scale_starts(m.length)[1]
+            if group.thickness > MAX_SCALE_ASPECT * length:
+                raise ValueError(
+                    f"`scales.{i}.thickness` = {group.thickness:g} is more than "
+                    f"{MAX_SCALE_ASPECT:g} times the scale length {length:.4g}: such posts "
+                    "meet at their far corners before any bending (the model's contact "
+                    "works on plates); give thinner or longer scales")
 
     def _magnitudes_in_range(self) -> None:
         """The stiffnesses the model multiplies out must be finite and not vanish in
@@ -310,6 +353,9 @@ class Design(_Frozen):
                  "E I / L_m^2": ratio(m.bending_stiffness, m.length * m.length)}
         for group in self.scales:
             terms["E_ct w t"] = group.contact_modulus * m.width * group.thickness
+            scale_length = abs(group.scale_starts(m.length)[1])
+            terms["c1 E_ct w L (contact force scale)"] = (
+                self.contact.c1 * group.contact_modulus * m.width * max(scale_length, small))
         if self.bond is not None:
             b = self.bond
             terms["bond E_b w / h_b"] = ratio(b.modulus_for(m) * m.width, b.thickness_for(m))

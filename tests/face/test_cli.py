@@ -305,7 +305,7 @@ def test_cli_rejects_a_bad_end_shortening(tmp_path):
                                     "--end-shortening-star", "0.9"], catch_exceptions=False)
     assert run.exit_code != 0
     assert "--end-shortening-star" in run.stderr
-    assert "0.9" in run.stderr and "(0, 0.5)" in run.stderr
+    assert "0.9" in run.stderr and "0.5)" in run.stderr
     assert not (tmp_path / "o").exists()
 
 

@@ -93,3 +93,54 @@ def test_an_atomic_write_that_fails_leaves_the_old_file(tmp_path):
         raise RuntimeError("killed half way")
     assert target.read_text(encoding="utf-8") == "old"
     assert not list(tmp_path.glob(".*.partial"))
+
+
+def test_a_run_killed_before_its_summary_leaves_nothing_beside_the_next_one(tmp_path,
+                                                                          compression):
+    """What a killed run leaves (files without a summary, a temporary file) is removed by
+    the next run, which writes none of them: no summary stands beside another run's files.
+    A file the user put there stays."""
+    for name in ("curvature.csv", "hinge_curvature.csv", "landscape.csv", "modes.json"):
+        (tmp_path / name).write_text("from a killed run", encoding="utf-8")
+    (tmp_path / ".compression.csv.partial").write_text("cut short", encoding="utf-8")
+    (tmp_path / "notes.txt").write_text("mine", encoding="utf-8")
+    scaledskin.save(compression, tmp_path)
+    summary = json.loads((tmp_path / "summary.json").read_text(encoding="utf-8"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        [*summary["files"], "summary.json", "notes.txt"])
+
+
+def test_the_output_lock_lets_one_run_at_a_time(tmp_path):
+    from scaledskin.face.io import LOCK_NAME, OutputBusy, output_lock
+
+    with output_lock(tmp_path / "out"):
+        lock = tmp_path / "out" / LOCK_NAME
+        assert lock.read_text(encoding="ascii") == str(__import__("os").getpid())
+        with pytest.raises(OutputBusy, match=r"another scaledskin run \(process \d+\)"), \
+                output_lock(tmp_path / "out"):
+            pass
+    assert not lock.exists()  # removed when released
+    with output_lock(tmp_path / "out"):  # free again
+        pass
+
+
+def test_a_lock_held_by_another_process_is_respected_and_freed_by_its_death(tmp_path):
+    import subprocess
+    import sys
+
+    from scaledskin.face.io import OutputBusy, output_lock
+
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time; from scaledskin.face.io import output_lock\n"
+         f"with output_lock({str(tmp_path)!r}):\n    print('held', flush=True); "
+         "time.sleep(60)"], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(OutputBusy, match=str(holder.pid)), output_lock(tmp_path):
+            pass
+    finally:
+        holder.kill()  # SIGKILL: no cleanup runs, the kernel drops the lock
+        holder.wait()
+        holder.stdout.close()
+    with output_lock(tmp_path):  # the stale lock file is taken over
+        pass

@@ -2,8 +2,9 @@
 
 ``compress`` and ``landscape`` write what they have, then exit by the study's status: 0
 ``converged`` or ``jammed`` (a verdict on the design), 1 for a study that stopped early
-(``diverged``, ``nonfinite``, ``step_limit``), 130 ``interrupted``; errors in the input exit
-2 (before anything is computed), an error of the tool itself 3.
+(``diverged``, ``nonfinite``, ``step_limit``), 130 ``interrupted`` (a signal or
+``--max-seconds``); errors in the input exit 2 (before anything is computed), an error of
+the tool itself 3, results that could not be written (a full disk) 4.
 ``reproduce`` exits 0 when its studies ran: a paper design that jams is one of the paper's
 findings, reported in ``report.md``.
 """
@@ -22,7 +23,9 @@ from tqdm import tqdm
 from .._version import __version__
 from ..design import DesignError, load_design
 from ..solve.status import StudyArgumentError
+from ..studies.compression import check_arguments as check_compression
 from ..studies.compression import compress
+from ..studies.size import StudyTooLarge
 from .io import save
 
 __all__ = ["main"]
@@ -34,7 +37,7 @@ def _fail(message: str, code: int = 2) -> None:
 
 
 #: exit codes (README, "Exit codes")
-EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 1, 2, 3, 130
+EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL, EXIT_OUTPUT, EXIT_INTERRUPTED = 1, 2, 3, 4, 130
 
 
 def _fail_unless_converged(study: str, result) -> None:
@@ -90,7 +93,7 @@ def _stop_on_signals() -> None:
     """SIGINT (Ctrl-C) and SIGTERM ask the running study to stop at its next step (status
     ``interrupted``, what was reached is written); a second signal stops at once. A flag,
     not an exception: a signal that raised inside a compiled kernel would corrupt the call."""
-    from ..solve.path import clear_stop, request_stop
+    from ..solve.interrupt import clear_stop, request_stop
 
     clear_stop()
 
@@ -102,6 +105,73 @@ def _stop_on_signals() -> None:
     signal.signal(signal.SIGTERM, handler)
 
 
+def _raise_on_signals() -> None:
+    """SIGTERM stops the run as Ctrl-C does (a ``KeyboardInterrupt``): for a process that
+    only waits on its workers."""
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+
+
+#: the command-line option of each study argument, for messages about it
+OPTIONS = {"to": "--to", "steps": "--steps", "end_shortening_star": "--end-shortening-star",
+           "max_seconds": "--max-seconds"}
+
+
+def _argument_error(exc: StudyArgumentError) -> None:
+    """Exit 2 with the message, prefixed by the option at fault where there is one."""
+    option = OPTIONS.get(exc.argument or "")
+    _fail(f"{option}: {exc}" if option and not isinstance(exc, StudyTooLarge) else str(exc))
+
+
+def _check(check) -> None:
+    """Run a study's argument check (before any file is touched); exit 2 if it fails."""
+    try:
+        check()
+    except StudyArgumentError as exc:
+        _argument_error(exc)
+
+
+def _run_study(study: str, out: Path, compute, **save_options):
+    """Compute a study into ``out`` under the folder's lock, save it and return the result;
+    every way it can fail exits with its code (README, "Exit codes")."""
+    from .io import OutputBusy, output_lock
+
+    _stop_on_signals()
+    try:
+        with output_lock(out):
+            try:
+                result = compute()
+            except StudyArgumentError as exc:
+                _argument_error(exc)
+            except Exception as exc:  # noqa: BLE001 - the tool's own error, said as such
+                _internal(study, exc)
+            try:
+                save(result, out, **save_options)
+            except OSError as exc:
+                _fail(f"the {study} ran ({result.status}) but its files could not be written "
+                      f"into {out}: {exc.strerror or exc}; free space or choose another "
+                      "--out", EXIT_OUTPUT)
+            except Exception as exc:  # noqa: BLE001
+                _internal(f"{study}'s files", exc)
+    except OutputBusy as exc:
+        _fail(f"--out {exc}")
+    except OSError as exc:
+        _fail(f"--out {out}: cannot write there ({exc.strerror or exc})")
+    return result
+
+
+_MAX_SECONDS = click.option(
+    "--max-seconds", "max_seconds", type=click.FloatRange(min=0, min_open=True), default=None,
+    help="time budget: past it the study ends `interrupted`, what it reached saved")
+_ALLOW_LARGE = click.option(
+    "--allow-large", is_flag=True,
+    help="run a study estimated beyond the size limits (README, \"Size limits\")")
+
+
 @main.command("compress")
 @click.argument("design_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--to", "to", type=float, required=True, help="final end shortening delta_L")
@@ -111,9 +181,12 @@ def _stop_on_signals() -> None:
               help="directory for compression.csv, summary.json and the figures")
 @click.option("--profile-at", "profile_at", type=float, default=None,
               help="also write curvature.csv and curvature.png at this delta_L")
+@_MAX_SECONDS
+@_ALLOW_LARGE
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def compress_command(design_file: Path, to: float, steps: int, out: Path,
-                     profile_at: float | None, quiet: bool) -> None:
+                     profile_at: float | None, max_seconds: float | None, allow_large: bool,
+                     quiet: bool) -> None:
     """Compress DESIGN_FILE (TOML) by end shortening from 0 to --to."""
     try:
         design = load_design(design_file)
@@ -121,21 +194,20 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
         _fail(str(exc))
     if profile_at is not None and not 0 <= profile_at <= to:
         _fail(f"--profile-at {profile_at:g} lies outside the run (0 to --to {to:g})")
+    _check(lambda: check_compression(design, to, steps, max_seconds, allow_large))
     _out_folder(out)
-    _stop_on_signals()
     with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
-        try:
-            result = compress(design, to=to, steps=steps,
-                              progress=lambda k: bar.update(k - bar.n))
-        except StudyArgumentError as exc:
-            _fail(f"--to/--steps: {exc}")
-        except Exception as exc:  # noqa: BLE001 - the tool's own error, said as such
-            _internal("compression", exc)
-    save(result, out, profile_at=profile_at)
+        result = _run_study(
+            "compression", out,
+            lambda: compress(design, to=to, steps=steps, max_seconds=max_seconds,
+                             allow_large=allow_large, progress=lambda k: bar.update(k - bar.n)),
+            profile_at=profile_at)
     f_cr, first = result.critical_force, result.first_contact_delta_L
+    reached = (f"{len(result.end_shortening)} states to delta_L = "
+               f"{result.end_shortening[-1]:.6g}" if len(result.end_shortening)
+               else "no state")
     click.echo(
-        f"{result.status}: {len(result.end_shortening)} states to delta_L = "
-        f"{result.end_shortening[-1]:.6g}; F_cr = "
+        f"{result.status}: {reached}; F_cr = "
         + (f"{f_cr:.6g}" if f_cr is not None else "not reached")
         + f"; mode {result.mode or '-'}; first contact at "
         + (f"delta_L = {first:.4g}" if first is not None else "none")
@@ -152,28 +224,27 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
               help="probe steps over the whole sweep")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for landscape.csv, modes.json and the figures")
+@_MAX_SECONDS
+@_ALLOW_LARGE
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def landscape_command(design_file: Path, star: float, steps: int, out: Path,
-                      quiet: bool) -> None:
+                      max_seconds: float | None, allow_large: bool, quiet: bool) -> None:
     """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes."""
+    from ..studies.landscape import check_arguments as check_landscape
     from ..studies.landscape import landscape
 
     try:
         design = load_design(design_file)
     except DesignError as exc:
         _fail(str(exc))
+    _check(lambda: check_landscape(design, star, steps, max_seconds, allow_large))
     _out_folder(out)
-    _stop_on_signals()
-    try:
-        with tqdm(total=steps, desc="landscape", unit="step", leave=False,
-                  disable=quiet) as bar:
-            result = landscape(design, end_shortening_star=star, steps=steps,
-                               progress=bar.update)
-    except StudyArgumentError as exc:
-        _fail(f"--end-shortening-star: {exc}")
-    except Exception as exc:  # noqa: BLE001 - the tool's own error, said as such
-        _internal("landscape", exc)
-    save(result, out)
+    with tqdm(total=steps, desc="landscape", unit="step", leave=False, disable=quiet) as bar:
+        result = _run_study(
+            "landscape", out,
+            lambda: landscape(design, end_shortening_star=star, steps=steps,
+                              max_seconds=max_seconds, allow_large=allow_large,
+                              progress=bar.update))
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({'stable' if m.stable else 'unstable'})"
                       for m in result.modes)
     click.echo(f"{result.status}{' (jammed)' if result.jammed else ''}: modes {modes or 'none'}; "
@@ -215,10 +286,29 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
     names = list(only) or list(STUDIES)
     scaled = sum(1 for name in names if name not in BARE_FIGURES)
     total = len(names) + (0 if rigid_only or not scaled else 1 + scaled)
-    with tqdm(total=total, desc="paper studies", unit="study", disable=quiet) as bar:
-        report = reproduce(out, list(only) or None, calibrated=not rigid_only,
-                           tolerances=overrides or None,
-                           progress=lambda name: (bar.set_postfix_str(name), bar.update(1)))
+    from .io import OutputBusy, output_lock
+
+    _out_folder(out)
+    _raise_on_signals()
+    try:
+        with output_lock(out), tqdm(total=total, desc="paper studies", unit="study",
+                                    disable=quiet) as bar:
+            report = reproduce(out, list(only) or None, calibrated=not rigid_only,
+                               tolerances=overrides or None,
+                               progress=lambda name: (bar.set_postfix_str(name),
+                                                      bar.update(1)))
+    except OutputBusy as exc:
+        _fail(f"--out {exc}")
+    except KeyboardInterrupt:
+        click.echo(f"scaledskin: interrupted; {out / 'report.md'} is not written (the studies "
+                   "that finished are in their folders)", err=True)
+        sys.stderr.flush()
+        # at once, without waiting for the workers' studies: each exits when its parent is
+        # gone (reproduce._worker_start)
+        os._exit(EXIT_INTERRUPTED)
+    except OSError as exc:
+        _fail(f"the results could not be written into {out}: {exc.strerror or exc}",
+              EXIT_OUTPUT)
     rigid, calibrated = report.agreed
     n = len(report.rigid)
     click.echo(f"rigid bond (the paper's model): {rigid}/{n} findings agree with the paper"

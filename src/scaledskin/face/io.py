@@ -20,7 +20,8 @@ from .._version import __version__
 from ..studies.compression import CompressionResult
 from ..studies.landscape import LandscapeResult
 
-__all__ = ["atomic", "save", "save_compression", "save_landscape", "write_csv", "write_json"]
+__all__ = ["OutputBusy", "atomic", "output_lock", "save", "save_compression", "save_landscape",
+           "write_csv", "write_json"]
 
 
 def save(result: CompressionResult | LandscapeResult, directory: str | Path,
@@ -97,23 +98,84 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
     return path
 
 
-def _begin(directory: Path, summary_name: str) -> None:
-    """Start a run's files in ``directory``: the previous run's summary goes first (so a
-    run stopped half way never leaves it beside this run's files), then the files it listed
-    that this run may not write again."""
+#: the summaries of the two studies, each written last
+SUMMARIES = ("summary.json", "modes.json")
+#: every file a study writes: a run removes them all (summaries first), so a folder never
+#: holds one run's summary beside another run's files, even after a run killed half way
+STUDY_FILES = SUMMARIES + (
+    "compression.csv", "contacts.csv", "curvature.csv", "hinge_curvature.csv",
+    "compression.png", "curvature.png", "shapes.png", "landscape.csv", "landscape.png")
+
+
+def _begin(directory: Path) -> None:
+    """Start a run's files in ``directory``: the previous run's summaries go first (so a
+    run stopped half way never leaves one beside this run's files), then every file they
+    listed and every file a study writes, then temporary files a killed run left."""
     directory.mkdir(parents=True, exist_ok=True)
-    summary = directory / summary_name
-    if not summary.exists():
-        return
-    try:
-        previous = json.loads(summary.read_text(encoding="utf-8")).get("files", [])
-    except (OSError, ValueError, AttributeError):
-        previous = []
-    summary.unlink()
-    for name in previous:
-        stale = directory / str(name)
+    listed: list[str] = []
+    for name in SUMMARIES:
+        summary = directory / name
+        if summary.is_file():
+            try:
+                listed += [str(f) for f in
+                           json.loads(summary.read_text(encoding="utf-8")).get("files", [])]
+            except (OSError, ValueError, AttributeError, TypeError):
+                pass
+            summary.unlink()
+    for name in [*listed, *STUDY_FILES]:
+        stale = directory / name
         if stale.parent == directory and stale.is_file():
             stale.unlink()
+    for partial in directory.glob(".*.partial"):
+        partial.unlink()
+
+
+class OutputBusy(RuntimeError):
+    """Another run holds the output folder's lock."""
+
+
+#: the lock file of an output folder (held while a run computes and writes there)
+LOCK_NAME = ".scaledskin.lock"
+
+
+@contextmanager
+def output_lock(directory: Path):
+    """Hold ``directory``'s lock (made if needed) for the block, so two runs never write
+    into one folder; raise :class:`OutputBusy`, naming the other run's process, if it is
+    held. The lock file is removed when the block ends (the kernel drops the lock itself
+    when a process dies, however it ends; a stale file is then taken over)."""
+    import fcntl
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / LOCK_NAME
+    for _ in range(10):  # the file may be removed between our open and our flock
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "?"
+            os.close(fd)
+            raise OutputBusy(f"{directory}: another scaledskin run (process {holder}) is "
+                             "writing there; wait for it to end, or give another folder"
+                             ) from None
+        try:
+            same = os.path.samestat(os.fstat(fd), os.stat(path))
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)  # locked a file that its holder removed as it ended: take the new one
+    else:  # pragma: no cover - ten removals in a row
+        raise OutputBusy(f"{directory}: its lock keeps changing hands; try again")
+    try:
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode("ascii"), 0)
+        yield directory
+    finally:
+        path.unlink(missing_ok=True)  # while held: nobody else holds this file
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
 
 
 def _format(value: Any) -> str:
@@ -194,7 +256,7 @@ def save_compression(result: CompressionResult, directory: str | Path,
     from . import plot  # matplotlib only when a figure is drawn
 
     directory = Path(directory)
-    _begin(directory, "summary.json")
+    _begin(directory)
     written = [write_csv(directory / "compression.csv", compression_columns(result)),
                write_csv(directory / "contacts.csv", contact_columns(result))]
     summary = compression_summary(result)
@@ -274,7 +336,7 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
     from . import plot  # matplotlib only when a figure is drawn
 
     directory = Path(directory)
-    _begin(directory, "modes.json")
+    _begin(directory)
     written = [write_csv(directory / "landscape.csv", landscape_columns(result))]
     if len(result.delta_T_star):
         written += [plot.landscape_curves([result], directory / "landscape.png"),

@@ -80,11 +80,12 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
                                  c=[r.get("ii_barrier") or 0.0 for r in stable], cmap="viridis",
                                  vmin=0.0, vmax=vmax, s=60, edgecolors="k", linewidths=0.5,
                                  label="II stable")
-        ax.set_xlabel(x)
-        ax.set_title(f"{facet} = {value}" if facet else (title or "mode II stability"),
+        ax.set_xlabel(plot.plain(x))
+        ax.set_title(plot.plain(f"{facet} = {value}") if facet else
+                     (plot.plain(title) if title else "mode II stability"),
                      fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel(y)
+    axes[0][0].set_ylabel(plot.plain(y))
     handles, labels = [], []
     for ax in axes[0]:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
@@ -96,7 +97,7 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
     if scatter is not None:
         fig.colorbar(scatter, ax=list(axes[0]), label="mode II barrier (U0)", shrink=0.9)
     if facet and title:
-        fig.suptitle(title, fontsize=10)
+        fig.suptitle(plot.plain(title), fontsize=10)
     from .io import atomic
 
     try:
@@ -161,7 +162,7 @@ def show_design(entry, curves: dict, out: Path) -> list[Path]:
         ax.plot(curves["end_shortening_star"], curves["force_star"], "-", lw=1.5)
         ax.set_xlabel(r"$\delta_L^* = \delta_L / L_m$")
         ax.set_ylabel(r"$F_L^* = F_L L_m^2 / EI$")
-        ax.set_title(name, fontsize=9)
+        ax.set_title(plot.plain(name), fontsize=9)
         ax.grid(alpha=0.3)
         written.append(plot._save(fig, out / "compression.png"))
         states = curves["shape_states"]

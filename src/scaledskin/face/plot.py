@@ -20,7 +20,13 @@ if TYPE_CHECKING:
     from ..studies.compression import CompressionResult
 
 __all__ = ["compression_curve", "curvature", "draw_state", "landscape_curves", "mode_shapes",
-           "shapes"]
+           "plain", "shapes"]
+
+
+def plain(text: str) -> str:
+    """``text`` shown as written: a user's name or file name with ``$`` would otherwise be
+    parsed as matplotlib mathtext (and fail on TeX such as ``$\\q$``)."""
+    return str(text).replace("$", r"\$")
 
 
 def _save(fig, path: Path) -> Path:
@@ -40,7 +46,7 @@ def _save(fig, path: Path) -> Path:
 def compression_curve(result: CompressionResult, path: Path) -> Path:
     """Axial force against end shortening, with ``F_cr`` and the Euler load marked."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(result.end_shortening, result.force, "-", lw=1.8, label=result.design.name or "design")
+    ax.plot(result.end_shortening, result.force, "-", lw=1.8, label=plain(result.design.name or "design"))
     euler = result.design.membrane.euler_load
     ax.axhline(euler, color="0.5", ls=":", lw=1, label=r"bare Euler load $4\pi^2EI/L_m^2$")
     if result.critical_force is not None:
@@ -120,7 +126,7 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
     marked: filled for stable, open for unstable."""
     fig, (ax_u, ax_f) = plt.subplots(2, 1, figsize=(6, 6.4), sharex=True)
     for k, result in enumerate(results):
-        label = labels[k] if labels else (result.design.name or "design")
+        label = plain(labels[k] if labels else (result.design.name or "design"))
         line, = ax_u.plot(result.delta_T_star, result.U_star, "-", lw=1.5, color=f"C{k % 10}",
                           label=label + (" (jammed)" if result.jammed else ""))
         ax_f.plot(result.delta_T_star, result.F_T_star, "-", lw=1.5, color=line.get_color())
@@ -136,7 +142,8 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
     span = np.percentile(np.abs(finite), 90) if len(finite) else 1.0
     ax_f.set_ylim(-1.5 * span, 1.5 * span)
     ax_u.legend(fontsize=8)
-    ax_u.set_title(title or "energy landscape (filled: stable mode, open: unstable)")
+    ax_u.set_title(plain(title) if title else
+                   "energy landscape (filled: stable mode, open: unstable)")
     for ax in (ax_u, ax_f):
         ax.grid(alpha=0.3)
     return _save(fig, path)

@@ -12,6 +12,7 @@ cross back to the parent, which writes ``report.md`` with both models side by si
 from __future__ import annotations
 
 import os
+import signal
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
@@ -59,6 +60,14 @@ def run_study(name: str, out: Path, bond: dict | None = None,
     return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
 
 
+def _worker_start(parent: int) -> None:
+    """A worker leaves Ctrl-C to its parent (which stops the run) and exits as soon as the
+    parent is gone, however it ended."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    watch_parent(parent)
+
+
 #: the folder of the calibrated bond's files, under the output directory
 CALIBRATED = "calibrated_bond"
 
@@ -100,6 +109,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     used = resolved(tolerances)  # an unknown name fails here, before any study runs
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    # the report comes last: an old one must not stand beside this run's files
+    (out / "report.md").unlink(missing_ok=True)
     names = [name for name in STUDIES if not only or name in only]
     # a bond changes nothing in a bare figure: no calibration for those alone
     calibrated = calibrated and any(name not in BARE_FIGURES for name in names)
@@ -110,7 +121,7 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     # the worker writes its own files, so its results (models, states) never need pickling
     # each worker watches this process and exits when it dies (SIGKILL included)
     with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names))),
-                             initializer=watch_parent, initargs=(os.getpid(),)) as pool:
+                             initializer=_worker_start, initargs=(os.getpid(),)) as pool:
         futures = {pool.submit(run_study, name, out, None, tolerances): (name, False)
                    for name in names}
         if calibrated:

@@ -20,6 +20,7 @@ import dataclasses
 import numpy as np
 
 from . import linalg
+from .interrupt import stop_reason
 from .newton import (
     _NO_DIAGONAL,
     NewtonResult,
@@ -63,7 +64,7 @@ def descend(problem, q_start: np.ndarray, settings: SolverSettings,
     ev = problem.evaluate(q, True)
     descent_settings = dataclasses.replace(settings, line_search_steps=30)
     for iteration in range(max_iterations):
-        if not np.isfinite(ev.tangent.band).all():
+        if not np.isfinite(ev.tangent.band).all() or stop_reason() is not None:
             break
         g_s = ev.gradient[free] * s / scale_e
         h_s = linalg.scaled(ev.tangent, s / np.sqrt(scale_e))

@@ -15,7 +15,6 @@ equilibrium, and records a bifurcation. Failure is a status with every converged
 from __future__ import annotations
 
 import math
-import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -24,28 +23,13 @@ import numpy as np
 from numba import njit
 
 from . import linalg
+from .interrupt import clear_stop, request_stop, stop_reason
 from .minimize import descend
 from .newton import NewtonResult, SolverSettings, newton
 from .problem import Problem
 from .status import Status
 
-__all__ = ["PathPoint", "PathResult", "Problem", "follow_path"]
-
-_STOP = threading.Event()
-
-
-def request_stop() -> bool:
-    """Ask every path being followed in this process to end at its next step, with status
-    ``interrupted`` (a signal handler's job). Returns whether a stop had been asked already."""
-    asked = _STOP.is_set()
-    _STOP.set()
-    return asked
-
-
-def clear_stop() -> None:
-    """Forget a stop request (before a new study: a stop ends every path until then)."""
-    _STOP.clear()
-
+__all__ = ["PathPoint", "PathResult", "Problem", "clear_stop", "follow_path", "request_stop"]
 
 #: a requested step ends the path after this many times ``max_cuts`` cuts in all, even when
 #: sub-steps in between converge (a stall)
@@ -201,9 +185,9 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
         consecutive = cuts_here = 0
         stall = STALL_CUTS * settings.max_cuts
         while (targets[k] - points[-1].t) * sign > 1e-12 * abs(nominal):
-            if _STOP.is_set():
-                return end(Status.INTERRUPTED, f"stopped by a signal after {len(points)} "
-                           "states")
+            reason = stop_reason()
+            if reason is not None:
+                return end(Status.INTERRUPTED, f"{reason} after {len(points)} states")
             h = sign * min(abs(h), abs(targets[k] - points[-1].t))
             t = points[-1].t + h
             if t == points[-1].t:  # cut below round-off: the path cannot advance

@@ -36,7 +36,12 @@ class Status(StrEnum):
 
 class StudyArgumentError(ValueError):
     """An argument of a study (not of the design) out of its range, e.g. ``to`` beyond the
-    membrane length; the message names the argument."""
+    membrane length; the message names the argument, and ``argument`` is its Python name
+    (None where the study as a whole is at fault, not one argument)."""
+
+    def __init__(self, message: str, argument: str | None = None):
+        super().__init__(message)
+        self.argument = argument
 
 
 class StudyFailed(RuntimeError):

@@ -18,13 +18,16 @@ from ..model.assembly import Model, build_model
 from ..model.compiled import compiled_potential
 from ..model.energy import energy, evaluate
 from ..solve.newton import SolverSettings
+from ..solve.interrupt import time_budget
 from ..solve.path import PathResult, follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .fast_newton import CompiledNewton
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
+from .arguments import ROUNDOFF, check_max_seconds, number_argument
+from .size import check_size
 
-__all__ = ["CompressionResult", "compress", "critical_force"]
+__all__ = ["CompressionResult", "check_arguments", "compress", "critical_force"]
 
 
 def _compiled(model: Model) -> CompiledNewton | None:
@@ -193,33 +196,35 @@ def _result(design, model, path: PathResult, to, steps, settings) -> Compression
 
 
 def compress(design: Design, to: float, steps: int = 100,
-             settings: SolverSettings | None = None, progress=None) -> CompressionResult:
+             settings: SolverSettings | None = None, progress=None,
+             max_seconds: float | None = None, allow_large: bool = False) -> CompressionResult:
     """Compress a design by end shortening from 0 to ``to`` in ``steps`` equal steps.
 
     Parameters
     ----------
     design : Design
     to : float
-        Final end shortening ``delta_L``, length units (> 0, < ``L_m``).
+        Final end shortening ``delta_L``, length units (``1e-9 L_m`` to ``L_m``).
     steps : int
         Number of equal steps (each may be cut adaptively).
     settings : SolverSettings, optional
     progress : callable, optional
         Called with the index of each completed step.
+    max_seconds : float, optional
+        Time budget, seconds: past it the study ends with status ``interrupted``, every
+        state converged so far kept.
+    allow_large : bool
+        Run a study estimated beyond the size limits (:mod:`.size`) instead of raising
+        :class:`~.size.StudyTooLarge`.
 
     Returns
     -------
     CompressionResult
     """
-    if not (np.isfinite(to) and 0 < to < design.membrane.length):
-        raise StudyArgumentError(
-            f"end shortening `to` = {to!r} must be a positive number below the membrane "
-            f"length {design.membrane.length:g}"
-        )
-    if int(steps) < 1:
-        raise StudyArgumentError(f"`steps` = {steps!r} must be at least 1")
+    to = check_arguments(design, to, steps, max_seconds, allow_large)
     settings = settings or SolverSettings()
-    with np.errstate(under="ignore"):  # gradual underflow to zero is never an error here
+    # gradual underflow to zero is never an error here
+    with np.errstate(under="ignore"), time_budget(max_seconds):
         model = build_model(design)
         targets = np.linspace(0.0, to, int(steps) + 1)
         path = follow_path(compression_problem(model), model.q_ref, targets, settings,
@@ -228,3 +233,27 @@ def compress(design: Design, to: float, steps: int = 100,
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result
+
+
+def check_arguments(design: Design, to: float, steps: int, max_seconds: float | None = None,
+                    allow_large: bool = False) -> float:
+    """Check the arguments of :func:`compress` (and the study's size) without running it:
+    raise :class:`StudyArgumentError` (or :class:`~.size.StudyTooLarge`) naming the one at
+    fault; return ``to`` as a float."""
+    length = design.membrane.length
+    to = number_argument(to, "to")
+    if not (np.isfinite(to) and 0 < to < length):
+        raise StudyArgumentError(
+            f"end shortening `to` = {to!r} must be a positive number below the membrane "
+            f"length {length:g}", "to")
+    if to < ROUNDOFF * length:
+        raise StudyArgumentError(
+            f"end shortening `to` = {to:g} is {to / length:.3g} of the membrane length; below "
+            f"{ROUNDOFF:g} L_m it is lost to round-off in the node positions: give a larger "
+            "`to` (or lengths in smaller units)", "to")
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise StudyArgumentError(f"`steps` = {steps!r} must be a whole number, at least 1",
+                                 "steps")
+    check_max_seconds(max_seconds)
+    check_size(design, int(steps) + 1, allow_large)
+    return to

@@ -31,13 +31,16 @@ from ..model.energy import evaluate
 from ..model.probe import with_probe
 from ..solve import linalg
 from ..solve.newton import SolverSettings, newton
+from ..solve.interrupt import exempt_from_budget, stop_reason, time_budget
 from ..solve.path import follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
+from .arguments import ROUNDOFF, check_max_seconds, number_argument
 from .compression import CompressionResult, compress, compression_problem
+from .size import check_size
 from .observables import classify_mode, limit_values
 
-__all__ = ["LandscapeResult", "Mode", "landscape"]
+__all__ = ["LandscapeResult", "Mode", "check_arguments", "landscape"]
 
 #: probe spring stiffness, in units of E A / L_m
 PROBE_STIFFNESS = 1e5
@@ -169,8 +172,11 @@ def _bare_mode_energy(bare_json: str, end_shortening_star: float,
                       settings: SolverSettings) -> float:
     bare = Design.model_validate_json(bare_json)
     delta_l = end_shortening_star * bare.membrane.length
-    result = compress(bare, to=delta_l, steps=_compression_steps(end_shortening_star),
-                      settings=settings)
+    with exempt_from_budget():  # the energy unit: a small study, and a signal still stops it
+        result = compress(bare, to=delta_l, steps=_compression_steps(end_shortening_star),
+                          settings=settings, allow_large=True)
+    if result.status is Status.INTERRUPTED:
+        raise _Interrupted(result.message)
     if result.status is not Status.CONVERGED:
         raise RuntimeError(f"the bare membrane's mode I (U0) did not converge: {result.message}")
     return float(result.energy[-1])
@@ -270,7 +276,9 @@ def _find_modes(model, probe, t_star, f_star, u_star, states, settings, u0) -> l
     for i in np.flatnonzero(((a < 0) & (b >= 0)) | ((a > 0) & (b <= 0))):
         w = f_star[i] / (f_star[i] - f_star[i + 1])
         slope = (f_star[i + 1] - f_star[i]) / (t_star[i + 1] - t_star[i])
-        refined = _refine(model, probe, states[i], states[i + 1], settings)
+        # a study being stopped keeps the interpolated zeros: a refinement costs solves
+        refined = (None if stop_reason() is not None else
+                   _refine(model, probe, states[i], states[i + 1], settings))
         if refined is not None:
             q_eq, energy = refined
             at = float((model.midpoint.heights(q_eq[None, :n])[0] - y0) / length)
@@ -331,7 +339,8 @@ def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None)
 
 def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
               reach: float = 1.4, settings: SolverSettings | None = None,
-              progress=None) -> LandscapeResult:
+              progress=None, max_seconds: float | None = None,
+              allow_large: bool = False) -> LandscapeResult:
     """Probe the energy landscape of a design at ``delta_L* = end_shortening_star``
     (gradual underflow to zero is never an error here).
 
@@ -339,32 +348,54 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     ----------
     design : Design
     end_shortening_star : float
-        ``delta_L / L_m`` held during the probe.
+        ``delta_L / L_m`` held during the probe (1e-9 to 0.5).
     steps : int
-        Probe steps across the whole sweep (split over the two directions).
+        Probe steps across the whole sweep (split over the two directions), at least 8.
     reach : float
         The sweep runs from the start mode I ``delta_T0`` to ``-reach delta_T0`` and out to
         ``reach delta_T0``.
     settings : SolverSettings, optional
     progress : callable, optional
         Called with 1 after each probe step (about ``steps`` calls in all).
+    max_seconds : float, optional
+        Time budget, seconds: past it the study ends with status ``interrupted``, with the
+        probe states converged so far (modes among them are not refined).
+    allow_large : bool
+        Run a study estimated beyond the size limits (:mod:`.size`).
     """
-    with np.errstate(under="ignore"):
-        return _landscape(design, end_shortening_star, steps, reach, settings, progress)
+    star = check_arguments(design, end_shortening_star, steps, max_seconds, allow_large)
+    with np.errstate(under="ignore"), time_budget(max_seconds):
+        return _landscape(design, star, int(steps), reach, settings, progress)
+
+
+def check_arguments(design: Design, end_shortening_star: float, steps: int,
+                    max_seconds: float | None = None, allow_large: bool = False) -> float:
+    """Check the arguments of :func:`landscape` (and the study's size) without running it:
+    raise :class:`StudyArgumentError` (or :class:`~.size.StudyTooLarge`) naming the one at
+    fault; return ``end_shortening_star`` as a float."""
+    star = number_argument(end_shortening_star, "end_shortening_star")
+    if not ROUNDOFF <= star < 0.5:
+        raise StudyArgumentError(
+            f"end_shortening_star = {end_shortening_star!r} must lie in [{ROUNDOFF:g}, 0.5): "
+            "a shortening of L_m / 2 or more folds the strip flat, and one below "
+            f"{ROUNDOFF:g} L_m is lost to round-off", "end_shortening_star")
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 2:
+        raise StudyArgumentError(f"`steps` = {steps!r} must be a whole number, at least 2 "
+                                 "(the probe's sweep across and outward)", "steps")
+    check_max_seconds(max_seconds)
+    check_size(design, _compression_steps(star) + int(steps) + 1, allow_large)
+    return star
 
 
 def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
                reach: float = 1.4, settings: SolverSettings | None = None,
                progress=None) -> LandscapeResult:
     """The body of :func:`landscape`."""
-    if not 0 < end_shortening_star < 0.5:
-        raise StudyArgumentError(f"end_shortening_star = {end_shortening_star!r} must lie in "
-                                 "(0, 0.5)")
     settings = settings or PROBE_SETTINGS
     length = design.membrane.length
     delta_l = end_shortening_star * length
     start = compress(design, to=delta_l, steps=_compression_steps(end_shortening_star),
-                     settings=settings)
+                     settings=settings, allow_large=True)
     if start.status is not Status.CONVERGED:  # no start mode: nothing to probe
         result = _unprobed(design, start, settings, end_shortening_star)
         if settings.raise_on_failure:
@@ -373,7 +404,11 @@ def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 12
     if not design.scales and design.bond is None:
         u0 = float(start.energy[-1])  # a bare design's own mode I is its U0
     else:
-        u0 = bare_mode_energy(design, end_shortening_star, settings)
+        try:
+            u0 = bare_mode_energy(design, end_shortening_star, settings)
+        except _Interrupted as stopped:
+            return _unprobed(design, start, settings, end_shortening_star, Status.INTERRUPTED,
+                             f"the bare membrane's mode I (U0): {stopped}")
     model = start.model
     _, problem = probe_problem(model, delta_l)
     y0 = model.midpoint.position(model.q_ref)[1]
@@ -390,16 +425,20 @@ def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 12
     return result
 
 
-def _unprobed(design, start, settings, star) -> LandscapeResult:
-    """The result of a landscape whose start compression failed: its status and message,
-    no probe states."""
+class _Interrupted(Exception):
+    """The bare membrane's compression (``U0``) was stopped by a signal."""
+
+
+def _unprobed(design, start, settings, star, status=None, message=None) -> LandscapeResult:
+    """The result of a landscape whose start compression failed: its status and message
+    (or those given), no probe states."""
     empty = np.zeros(0)
     return LandscapeResult(
         design=design, model=start.model, end_shortening_star=star, delta_T_star=empty,
         F_T_star=empty, U_star=empty, n_contacts=np.zeros(0, dtype=int),
         branch=np.zeros(0, dtype=int), states=(), contacts=(), modes=(), bifurcations=(),
-        jammed=False, status=start.status,
-        message=f"start compression to delta_L* = {star:g}: {start.message}",
+        jammed=False, status=status or start.status,
+        message=message or f"start compression to delta_L* = {star:g}: {start.message}",
         U0=float("nan"), settings=settings, start=start, reached_mirror=False)
 
 
