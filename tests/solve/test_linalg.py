@@ -81,6 +81,16 @@ def test_cholesky_of_non_finite_matrix_is_none(value, where):
     assert linalg.cholesky(BandedTangent(band)) is None
 
 
+@pytest.mark.parametrize("value", [np.nan, np.inf])
+@pytest.mark.parametrize("kd", [2, 12])  # the compiled path and LAPACK's
+def test_lowest_mode_of_a_non_finite_matrix_is_nan_not_an_error(value, kd):
+    _, tangent = _shifted_to(3, 30, kd, 1.0)
+    band = np.array(tangent.band, order="F")
+    band[0, 4] = value  # an inf in the tangent made LAPACK's eigensolver raise ValueError
+    lowest, vector = linalg.lowest_mode(BandedTangent(band))
+    assert np.isnan(lowest) and np.isnan(vector).all() and vector.shape == (30,)
+
+
 @pytest.mark.parametrize("permute", [False, True])
 def test_shifted_matches_dense_shift(permute):
     h, tangent = _random_pair(7, 11, 3, permute=permute)

@@ -67,3 +67,20 @@ def test_steps_must_be_a_whole_number(strip, steps):
     with pytest.raises(StudyArgumentError, match="steps") as caught:
         scaledskin.compress(strip, to=1.0, steps=steps)
     assert caught.value.argument == "steps"
+
+
+@pytest.mark.slow
+def test_a_design_of_a_thousand_scales_ends_by_its_budget():
+    # 1,000 scales on a 2 m membrane: 24,000 DOFs whose path bifurcates again and again
+    # (90 s to its first two steps on a 2-core machine); the budget of 5 s ends it with the
+    # states it reached, the stability descent included
+    design = scaledskin.design_from_dict({
+        "membrane": {"length": 2000.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+        "scales": [{"face": "top", "count": 1000, "thickness": 0.5, "gap": 0.5,
+                    "contact_modulus": 3000.0}]})
+    result = scaledskin.compress(design, to=20.0, steps=10, max_seconds=5)
+    assert result.status is Status.INTERRUPTED
+    assert "time budget of 5 s spent" in result.message
+    assert len(result.end_shortening) >= 1
+    print(f"\n1,000 scales: {len(result.end_shortening)} states of {result.model.n_dof} DOFs "
+          "in the budget")

@@ -46,7 +46,8 @@ def _save(fig, path: Path) -> Path:
 def compression_curve(result: CompressionResult, path: Path) -> Path:
     """Axial force against end shortening, with ``F_cr`` and the Euler load marked."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(result.end_shortening, result.force, "-", lw=1.8, label=plain(result.design.name or "design"))
+    ax.plot(result.end_shortening, result.force, "-", lw=1.8,
+            label=plain(result.design.name or "design"))
     euler = result.design.membrane.euler_load
     ax.axhline(euler, color="0.5", ls=":", lw=1, label=r"bare Euler load $4\pi^2EI/L_m^2$")
     if result.critical_force is not None:

@@ -11,6 +11,7 @@ order. LAPACK does the work: ``dpbtrf``/``dpbtrs`` (band Cholesky), ``dgbsv`` th
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,10 +107,13 @@ def lowest_mode(matrix) -> tuple[float, np.ndarray]:
     117 unknowns, kd = 5, against 350 us for LAPACK's banded eigensolver, measured); where
     that does not converge or fails the check (nearly equal lowest eigenvalues), and for
     wide bands (where the written-out Cholesky is slower than LAPACK's), by LAPACK's banded
-    eigensolver or shift-invert Lanczos."""
+    eigensolver or shift-invert Lanczos. A matrix with an entry that is not finite has no
+    eigenpair: NaN and a NaN vector (the caller's state is reported ``nonfinite``)."""
     band = matrix.band
     if band.shape[1] == 0:
         raise ValueError("lowest_mode of an empty matrix (no free DOFs)")
+    if not np.isfinite(band).all():
+        return math.nan, np.full(band.shape[1], math.nan)
     if band.shape[0] - 1 <= INVERSE_ITERATION_MAX_KD:
         value, vector, ok = fast.lowest_eigenpair(np.asfortranarray(band), INVERSE_ITERATIONS)
         if ok:

@@ -17,14 +17,14 @@ from ..design import Design
 from ..model.assembly import Model, build_model
 from ..model.compiled import compiled_potential
 from ..model.energy import energy, evaluate
-from ..solve.newton import SolverSettings
 from ..solve.interrupt import time_budget
+from ..solve.newton import SolverSettings
 from ..solve.path import PathResult, follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
+from .arguments import ROUNDOFF, check_max_seconds, number_argument
 from .fast_newton import CompiledNewton
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
-from .arguments import ROUNDOFF, check_max_seconds, number_argument
 from .size import check_size
 
 __all__ = ["CompressionResult", "check_arguments", "compress", "critical_force"]

@@ -30,15 +30,15 @@ from ..model.assembly import Model
 from ..model.energy import evaluate
 from ..model.probe import with_probe
 from ..solve import linalg
-from ..solve.newton import SolverSettings, newton
 from ..solve.interrupt import exempt_from_budget, stop_reason, time_budget
+from ..solve.newton import SolverSettings, newton
 from ..solve.path import follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument
 from .compression import CompressionResult, compress, compression_problem
-from .size import check_size
 from .observables import classify_mode, limit_values
+from .size import check_size
 
 __all__ = ["LandscapeResult", "Mode", "check_arguments", "landscape"]
 
