@@ -1,5 +1,11 @@
 """The paper's reproduction: one figure end to end, the figures as data, the report's shape."""
 
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import pytest
 from click.testing import CliRunner
 
@@ -93,3 +99,54 @@ def test_tolerances_are_settable_and_listed(tmp_path):
                                     "fig5", "--tolerance", "P55=1"])
     assert bad.exit_code == 2 and "no tolerance named 'P55'" in bad.output
     assert not (tmp_path / "x").exists()
+
+
+def _children(pid: int) -> set[int]:
+    """The child processes of ``pid`` (Linux's /proc)."""
+    found = set()
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        found |= {int(c) for c in (task / "children").read_text().split()}
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def _stop_reproduce(tmp_path, signum):
+    """Start ``reproduce --only fig10``, send ``signum`` once its workers compute; return
+    the exit code, stderr, and whether any worker is still alive 10 s later (each checks its
+    parent every 0.5 s)."""
+    proc = subprocess.Popen([sys.executable, "-m", "scaledskin.face.cli", "reproduce",
+                             "--only", "fig10", "--out", str(tmp_path), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    workers: set[int] = set()
+    while len(workers) < 2 and time.monotonic() < deadline:  # the pool has started
+        time.sleep(0.2)
+        workers = _children(proc.pid)
+    time.sleep(1.0)  # the workers are computing
+    proc.send_signal(signum)
+    _, stderr = proc.communicate(timeout=60)
+    deadline = time.monotonic() + 10
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    return proc.returncode, stderr, workers, any(_alive(w) for w in workers)
+
+
+def test_reproduces_workers_die_with_it_when_it_is_killed(tmp_path):
+    """SIGKILL of ``reproduce`` (no cleanup runs): its workers exit within seconds instead
+    of computing on and writing into the folder."""
+    code, _, workers, alive = _stop_reproduce(tmp_path, signal.SIGKILL)
+    assert code == -signal.SIGKILL and workers and not alive
+    assert not (tmp_path / "report.md").exists()
+
+
+def test_ctrl_c_stops_reproduce_at_once_with_its_workers(tmp_path):
+    code, stderr, workers, alive = _stop_reproduce(tmp_path, signal.SIGINT)
+    assert code == 130 and "interrupted" in stderr and "Traceback" not in stderr
+    assert workers and not alive
+    assert not (tmp_path / "report.md").exists()
