@@ -275,10 +275,30 @@ def test_layout_error_names_the_scale_group_key(scale, value):
     assert value in message
 
 
-def test_scales_on_opposite_faces_may_overlap_in_x():
+def test_scales_on_opposite_faces_may_overlap_in_x_with_a_compliant_bond():
+    # with a bond each scale is a body of its own, tied to the meshed membrane beneath
     d = design_from_dict(design(scales=[
-        group(EXPLICIT, positions=[5.0]), group(EXPLICIT, positions=[9.0], face="bottom")]))
+        group(EXPLICIT, positions=[5.0]), group(EXPLICIT, positions=[9.0], face="bottom")],
+        bond={}))
     assert [(s.face, s.x0) for s in placements(d)] == [("bottom", 9.0), ("top", 5.0)]
+    model = scaledskin.compress(d, to=0.5, steps=1).model
+    assert len(model.rigid_bodies) == 2
+
+
+def test_a_partial_overlap_of_opposite_faces_under_the_rigid_bond_is_refused():
+    # a top scale on 5-13 and a bottom one on 9-17: the rigid bond would fuse them and the
+    # membrane from 5 to 17 into one slab (issue 11's staggered design, 44.7x Euler)
+    with pytest.raises(DesignError, match="one rigid slab from x = 5 to 17"):
+        design_from_dict(design(scales=[
+            group(EXPLICIT, positions=[5.0]), group(EXPLICIT, positions=[9.0], face="bottom")]))
+
+
+def test_scales_facing_each_other_exactly_or_apart_are_valid_under_the_rigid_bond():
+    aligned = design_from_dict(design(scales=[
+        group(EXPLICIT, positions=[5.0]), group(EXPLICIT, positions=[5.0], face="bottom")]))
+    apart = design_from_dict(design(scales=[
+        group(EXPLICIT, positions=[5.0]), group(EXPLICIT, positions=[20.0], face="bottom")]))
+    assert len(placements(aligned)) == len(placements(apart)) == 2
 
 
 # --- the uniform layout ------------------------------------------------------------------------
@@ -517,3 +537,23 @@ def test_the_limits_of_physical_sense_leave_the_paper_designs_valid():
     design_from_dict(design({**MEMBRANE, "thickness": 10.0}))
     design_from_dict(design(scales=[{**UNIFORM, "count": 9, "gap": 0.5, "thickness": 4.5}]))
     design_from_dict(design(scales=[UNIFORM], contact={"regularization": 1e-4}))
+
+
+# --- every way of building a design is validated (issue 11) -------------------------------------
+
+def test_model_copy_validates_the_copy():
+    d = design_from_dict(design(scales=[UNIFORM]))
+    wide = d.scales[0].model_copy(update={"gap": 20.0})  # a group alone cannot know L_m
+    with pytest.raises(DesignError, match="-15 long"):  # (50 - 7 x 20) / 6 = -15
+        d.model_copy(update={"scales": (wide,)})
+    with pytest.raises(DesignError, match="greater than 0"):
+        d.membrane.model_copy(update={"length": -1.0})
+    with pytest.raises(DesignError, match="no field 'oops'"):
+        d.model_copy(update={"oops": 1})
+    renamed = d.model_copy(update={"name": "renamed"})
+    assert renamed.name == "renamed" and renamed.scales == d.scales
+
+
+def test_model_copy_without_changes_is_an_equal_copy():
+    d = design_from_dict(design(scales=[UNIFORM]))
+    assert d.model_copy() == d and d.model_copy(deep=True) == d

@@ -92,7 +92,7 @@ def test_relative_imports_are_resolved():
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_nothing_outside_the_face_imports_it(path):
     name, _ = _module_name(path)
-    if _within(name, "face"):
+    if _within(name, "face") or name == f"{ROOT_NAME}.__main__":  # the command, on top
         return
     bad = [f"line {line}: {module}" for module, line, lazy in _imports(path)
            if _within(module, "face") and not (name == ROOT_NAME and lazy)]

@@ -67,6 +67,25 @@ class _Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid", strict=False,
                               ser_json_inf_nan="constants")
 
+    def model_copy(self, *, update: dict[str, Any] | None = None, deep: bool = False):
+        """A copy with the fields in ``update`` replaced, validated as a new object (the
+        copy of pydantic's base class skips validation, so a gap that made scales of
+        negative length would run); raises :class:`DesignError` naming the problem."""
+        if not update:
+            return super().model_copy(deep=deep)
+        unknown = sorted(set(update) - set(type(self).model_fields))
+        if unknown:
+            raise DesignError(f"model_copy: {type(self).__name__} has no field "
+                              f"{', '.join(map(repr, unknown))}")
+        data = {name: getattr(self, name) for name in type(self).model_fields}
+        data.update(update)
+        try:
+            return type(self).model_validate(data)
+        except ValidationError as exc:
+            lines = [_format_error(error) for error in exc.errors()]
+            raise DesignError(f"model_copy of a {type(self).__name__}: invalid\n  - "
+                              + "\n  - ".join(lines)) from None
+
 
 class Membrane(_Frozen):
     """The soft strip: length ``L_m``, thickness ``t_m``, width ``w``, modulus ``E``.

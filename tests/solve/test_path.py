@@ -236,14 +236,14 @@ def _ends_at_one():
 
 def test_a_path_closing_in_on_a_limit_ends_as_stalled():
     # each sub-step that converges is shorter than the one before (they close in on t = 1,
-    # and each resets the count of cuts in a row): the path ends after STALL_CUTS * max_cuts
-    # cuts within the step instead of crawling on
+    # and each resets the count of cuts in a row): the path ends once a sub-step would be
+    # shorter than the nominal step (1.0) over 2^max_cuts = 8, instead of crawling on
     result = follow_path(_ends_at_one(), np.zeros(2), [0.0, 0.5, 1.5],
                          SolverSettings(max_cuts=3))
     assert result.status is Status.NONFINITE
-    assert f"{STALL_CUTS * 3 + 1} cuts within one step: stalled" in result.message
-    assert result.cuts == STALL_CUTS * 3 + 1
-    assert 1.0 - 1e-3 < result.points[-1].t < 1.0
+    assert "the step fell below 1/2^3 of its nominal length: stalled" in result.message
+    assert result.cuts < STALL_CUTS * 3 + 1  # before the count of cuts within a step
+    assert 1.0 - 1 / 8 <= result.points[-1].t < 1.0
 
 
 def test_a_path_that_stalls_below_round_off_ends_diverged():

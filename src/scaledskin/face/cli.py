@@ -213,6 +213,8 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
         + (f"delta_L = {first:.4g}" if first is not None else "none")
         + f"; files in {out}"
     )
+    for warning in result.warnings:
+        click.echo(f"scaledskin: warning: {warning}", err=True)
     _fail_unless_converged("compression", result)
 
 
@@ -245,8 +247,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
             lambda: landscape(design, end_shortening_star=star, steps=steps,
                               max_seconds=max_seconds, allow_large=allow_large,
                               progress=bar.update))
-    modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({'stable' if m.stable else 'unstable'})"
-                      for m in result.modes)
+    modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({m.verdict})" for m in result.modes)
     click.echo(f"{result.status}{' (jammed)' if result.jammed else ''}: modes {modes or 'none'}; "
                f"files in {out}")
     _fail_unless_converged("landscape", result)

@@ -200,6 +200,7 @@ def compression_columns(result: CompressionResult) -> dict[str, np.ndarray]:
         "U_contact": result.contact_energy,
         "y_mid": result.mid_deflection,
         "n_contacts": result.n_contacts,
+        "membrane_strain": result.membrane_strain,
         "stable": result.stable,
         "iterations": result.iterations,
     }
@@ -226,6 +227,9 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
         "all_closed_delta_L": result.all_closed_delta_L,
         "mode": result.mode,
         "max_contacts": int(result.n_contacts.max()) if len(result.n_contacts) else 0,
+        "max_membrane_strain": (float(result.membrane_strain.max())
+                                if len(result.membrane_strain) else None),
+        "warnings": list(result.warnings),
         "final": {
             "delta_L": result.end_shortening[-1] if len(result.end_shortening) else None,
             "F_L": result.force[-1] if len(result.force) else None,

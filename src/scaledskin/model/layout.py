@@ -7,6 +7,7 @@ between regions (and between a clamp and the first region) is free and is meshed
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -129,6 +130,28 @@ def _check_face(scales: list[ScalePlacement], length: float, min_free: float) ->
             )
 
 
+def _check_opposite_faces(scales: tuple[ScalePlacement, ...], length: float) -> None:
+    """Under the rigid bond a top and a bottom scale either face each other exactly (the
+    paper's two-face design, ``face = "both"``) or do not overlap in x: a partial overlap
+    would silently make both scales and the membrane between one rigid slab."""
+    tol = 1e-9 * length
+    bottom = sorted((s for s in scales if s.face == "bottom"), key=lambda s: s.x0)
+    ends = [s.x1 for s in bottom]  # increasing: scales on one face do not overlap
+    for top in (s for s in scales if s.face == "top"):
+        for other in bottom[bisect.bisect_right(ends, top.x0 + tol):]:
+            if other.x0 >= top.x1 - tol:
+                break
+            if abs(other.x0 - top.x0) <= tol and abs(other.x1 - top.x1) <= tol:
+                continue
+            raise ValueError(
+                f"{_where(top)} and {_where(other)} overlap in x without facing each other "
+                "exactly: under the paper's rigid bond the membrane under each scale is "
+                "rigid, so both scales and the membrane between would be one rigid slab from "
+                f"x = {min(top.x0, other.x0):.6g} to {max(top.x1, other.x1):.6g}. Align them "
+                "(the same x0 and length, as `face = \"both\"` does), move them apart, or "
+                "add a `[bond]` table, which models each scale as a body of its own")
+
+
 def check_layout(design: Design) -> None:
     """Raise ``ValueError`` (a clear message) if the scales do not fit or cannot be meshed."""
     length = design.membrane.length
@@ -137,6 +160,8 @@ def check_layout(design: Design) -> None:
     scales = placements(design)
     for face in ("top", "bottom"):
         _check_face([s for s in scales if s.face == face], length, min_free)
+    if design.bond is None:
+        _check_opposite_faces(scales, length)
     for a, b in free_segments(length, bonded_regions(scales)):
         if b - a < min_free:
             raise ValueError(

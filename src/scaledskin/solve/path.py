@@ -205,15 +205,19 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if not result.converged:
                 state["cuts"], consecutive, h = state["cuts"] + 1, consecutive + 1, 0.5 * h
                 cuts_here += 1
-                # at most max_cuts cuts in a row, and STALL_CUTS max_cuts within one step:
-                # sub-steps that converge ever shorter (a path closing in on a limit it
-                # cannot pass, a jam) reset the first count and would crawl on for ever
-                if consecutive > settings.max_cuts or cuts_here > stall:
+                # at most max_cuts cuts in a row, no sub-step shorter than the nominal step
+                # over 2^max_cuts, and STALL_CUTS max_cuts within one step: sub-steps that
+                # converge ever shorter (a path closing in on a limit it cannot pass, a jam)
+                # reset the first count and would crawl on for ever
+                shortest = abs(nominal) * 0.5**settings.max_cuts
+                if consecutive > settings.max_cuts or cuts_here > stall or abs(h) < shortest:
                     status = Status.DIVERGED if result.finite else Status.NONFINITE
+                    why = ("" if consecutive > settings.max_cuts else
+                           f" (the step fell below 1/2^{settings.max_cuts} of its nominal "
+                           "length: stalled)" if abs(h) < shortest else
+                           f" ({cuts_here} cuts within one step: stalled)")
                     return end(status, f"no convergence near t = {t:.6g} after "
-                               f"{consecutive} step cuts" + (
-                                   "" if consecutive > settings.max_cuts else
-                                   f" ({cuts_here} cuts within one step: stalled)"))
+                               f"{consecutive} step cuts" + why)
                 continue
             stable = _is_stable(result)  # reported even when not acted upon
             contacts = _contact_count(result.evaluation)

@@ -66,7 +66,8 @@ def critical_force(end_shortening: np.ndarray, force: np.ndarray) -> float | Non
 
     The knee is the first step whose secant stiffness falls below half the initial one;
     ``F_cr`` is where the initial (pre-buckling) line meets a line fitted to the next few
-    post-buckling points. ``None`` if the curve has no knee.
+    post-buckling points. ``None`` if the curve has no knee, or the two lines meet outside
+    the curve or at a force that is not compressive.
     """
     d, f = np.asarray(end_shortening, float), np.asarray(force, float)
     if len(d) < 4:
@@ -81,7 +82,12 @@ def critical_force(end_shortening: np.ndarray, force: np.ndarray) -> float | Non
     k1, f1 = np.polyfit(d[post], f[post], 1)
     pre_slope, pre_f0 = k0, f[0] - k0 * d[0]
     delta_cross = (f1 - pre_f0) / (pre_slope - k1)
-    return float(pre_f0 + pre_slope * delta_cross)
+    value = float(pre_f0 + pre_slope * delta_cross)
+    # a knee is where the two lines meet within the curve, at a compressive force: a curve
+    # whose "knee" is a contact stiffening (gaps closing at once) has none
+    if not (value > 0.0 and d[0] <= delta_cross <= d[post.stop - 1]):
+        return None
+    return value
 
 
 @dataclass(frozen=True)
@@ -112,6 +118,8 @@ class CompressionResult:
     iterations: np.ndarray
     states: tuple = field(repr=False)
     contacts: tuple = field(repr=False)
+    #: the largest axial strain ``|l / l0 - 1|`` of a membrane element at each state
+    membrane_strain: np.ndarray = field(default_factory=lambda: np.zeros(0))
     status: Status = Status.CONVERGED
     message: str = ""
     cuts: int = 0
@@ -125,6 +133,21 @@ class CompressionResult:
     def end_shortening_star(self) -> np.ndarray:
         """``delta_L / L_m``."""
         return self.end_shortening / self.design.membrane.length
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """What the numbers cannot be trusted for: a membrane strained past
+        ``limits.membrane_strain`` (the membrane is linear elastic; issue 11's design
+        carried 62.5 N of its E A = 63 N, a strain near 100 %)."""
+        limit = self.design.limits.membrane_strain
+        beyond = np.flatnonzero(self.membrane_strain > limit)
+        if not len(beyond):
+            return ()
+        k = int(beyond[0])
+        return (f"the membrane strain passes limits.membrane_strain = {limit:g} at delta_L = "
+                f"{self.end_shortening[k]:.4g} and reaches {self.membrane_strain.max():.3g}: "
+                "the linear elastic membrane is not trusted there (closed gaps carry the "
+                "load)",)
 
     @property
     def force_star(self) -> np.ndarray:
@@ -189,6 +212,7 @@ def _result(design, model, path: PathResult, to, steps, settings) -> Compression
         stable=np.array([p.stable for p in pts], dtype=bool),
         iterations=np.array([p.iterations for p in pts], dtype=int),
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
+        membrane_strain=np.array([model.beams.max_strain(p.q) for p in pts]),
         status=path.status, message=path.message, cuts=path.cuts,
         bifurcations=path.bifurcations, requested_to=float(to), requested_steps=int(steps),
         settings=settings,

@@ -82,11 +82,38 @@ class Mode:
     #: on the free system from the probe state), False when interpolated between states
     refined: bool = False
 
+    @property
+    def checks_agree(self) -> bool:
+        """Whether the two stability checks agree: the free system's tangent (``stable``)
+        and the slope of ``F_T`` across the zero (``stable_from_slope``)."""
+        return self.stable == self.stable_from_slope
+
+    @property
+    def verdict(self) -> str:
+        """``"stable"`` or ``"unstable"`` (from the tangent), with the slope's dissent said
+        where the two checks disagree."""
+        word = "stable" if self.stable else "unstable"
+        if self.checks_agree:
+            return word
+        slope = "stable" if self.stable_from_slope else "unstable"
+        return f"{word} (the slope of F_T says {slope})"
+
     def to_dict(self) -> dict:
         return {"kind": self.kind, "delta_T_star": self.delta_T_star, "U_star": self.U_star,
                 "stable": self.stable, "stable_from_slope": self.stable_from_slope,
+                "checks_agree": self.checks_agree,
                 "lowest_eigenvalue_scaled": self.lowest_eigenvalue,
                 "barriers": self.barriers, "refined": self.refined}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Mode:
+        """The mode written by :meth:`to_dict` (``checks_agree`` follows from the rest)."""
+        return cls(kind=data["kind"], delta_T_star=data["delta_T_star"],
+                   U_star=data["U_star"], stable=data["stable"],
+                   stable_from_slope=data["stable_from_slope"],
+                   lowest_eigenvalue=data["lowest_eigenvalue_scaled"],
+                   barriers=dict(data.get("barriers") or {}),
+                   refined=data.get("refined", False))
 
 
 @dataclass(frozen=True)
