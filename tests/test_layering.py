@@ -4,7 +4,8 @@ the solver nothing of the model, studies nothing of the paper, and nothing impor
 
 Every module under ``src/scaledskin`` is parsed (not imported) and each of its imports,
 relative ones resolved, module-level or inside a function or ``TYPE_CHECKING`` block, is
-checked against the rules. The one exception: ``scaledskin.save`` in the package root loads
+checked against the rules. The one exception: ``scaledskin.save`` and ``scaledskin.plot`` (and
+``scaledskin.load_result``) in the package root load
 ``scaledskin.face.io`` lazily, inside the function, so that ``import scaledskin`` stays free
 of the face and of matplotlib (checked at run time below).
 """

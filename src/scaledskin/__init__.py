@@ -37,6 +37,22 @@ from .sweeps.spec import load_sweep as load_sweep
 from .sweeps.store import open_store as open_store
 
 
+def plot(result: CompressionResult | LandscapeResult):
+    """The figure of a study result (a :class:`matplotlib.figure.Figure`, shown inline where
+    a notebook cell returns it): a compression's force curve above its deformed shapes, or
+    a landscape's ``U*`` and ``F_T*`` above its mode shapes. Drawing it leaves matplotlib's
+    backend as it was.
+
+    Raises
+    ------
+    TypeError
+        ``result`` is neither kind of result.
+    """
+    from .face.plot import figure  # the face (matplotlib) loads only when drawn
+
+    return figure(result)
+
+
 def save(result: CompressionResult | LandscapeResult, directory, **options):
     """Write every file of a study result into ``directory`` (created if needed).
 

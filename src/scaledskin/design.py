@@ -35,6 +35,7 @@ __all__ = [
     "Membrane",
     "Mesh",
     "ScaleGroup",
+    "Units",
     "design_from_dict",
     "load_design",
     "read_toml",
@@ -294,6 +295,20 @@ class Classification(_Frozen):
                                                     strict=True)] = 0.01
 
 
+#: a unit's name: short printable text
+_UnitName = Annotated[str, Field(min_length=1, max_length=12, pattern=r"^[^\x00-\x1f$]+$")]
+
+
+class Units(_Frozen):
+    """The names of the design's units, for labels only (the model is unit-free: the
+    numbers must be consistent in whatever units these name). Energies are force times
+    length, moduli force per length squared. The defaults are the examples' and the
+    paper's."""
+
+    length: _UnitName = "mm"
+    force: _UnitName = "N"
+
+
 class Design(_Frozen):
     """A complete design: what the studies take as input, and carry in their results."""
 
@@ -305,6 +320,7 @@ class Design(_Frozen):
     bond: Bond | None = None
     limits: Limits = Limits()
     classification: Classification = Classification()
+    units: Units = Units()
     name: str | None = None
 
     @field_validator("scales", mode="before")

@@ -271,7 +271,7 @@ def save_compression(result: CompressionResult, directory: str | Path,
         written += [write_csv(directory / "curvature.csv", profile),
                     write_csv(directory / "hinge_curvature.csv", hinges),
                     plot.curvature(profile, hinges, result.end_shortening[index],
-                                   directory / "curvature.png")]
+                                   directory / "curvature.png", result.design.units.length)]
         summary["profile_delta_L"] = float(result.end_shortening[index])
     if len(result.end_shortening):
         written += [plot.compression_curve(result, directory / "compression.png"),

@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 
 from . import plot
-from .plot import plt
 
 __all__ = ["StoredLandscape", "map_class", "show_design", "stability_map"]
 
@@ -61,8 +60,8 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
     records = [r for r in records if x in r["params"] and y in r["params"]
                and (facet is None or facet in r["params"])]
     facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
-    fig, axes = plt.subplots(1, len(facets), figsize=(4.2 * len(facets) + 1.2, 4.0),
-                             squeeze=False, sharey=True)
+    fig, axes = plot.new_figure((4.2 * len(facets) + 1.2, 4.0), 1, len(facets),
+                                squeeze=False, sharey=True)
     barriers = [r["ii_barrier"] for r in records if map_class(r) == "stable"
                 and r.get("ii_barrier") is not None]
     vmax = max(barriers) if barriers else 1.0
@@ -100,12 +99,9 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
         fig.suptitle(plot.plain(title), fontsize=10)
     from .io import atomic
 
-    try:
-        with atomic(Path(path)) as partial:
-            fig.savefig(partial, dpi=130, bbox_inches="tight",
-                        format=Path(path).suffix.lstrip(".") or "png")
-    finally:
-        plt.close(fig)
+    with atomic(Path(path)) as partial:
+        fig.savefig(partial, dpi=130, bbox_inches="tight",
+                    format=Path(path).suffix.lstrip(".") or "png")
     return path
 
 
@@ -158,7 +154,7 @@ def show_design(entry, curves: dict, out: Path) -> list[Path]:
         states = curves["mode_states"]
         title = "modes along the probe"
     else:
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = plot.new_figure((6, 4))
         ax.plot(curves["end_shortening_star"], curves["force_star"], "-", lw=1.5)
         ax.set_xlabel(r"$\delta_L^* = \delta_L / L_m$")
         ax.set_ylabel(r"$F_L^* = F_L L_m^2 / EI$")
@@ -169,8 +165,8 @@ def show_design(entry, curves: dict, out: Path) -> list[Path]:
         labels = [rf"$\delta_L^*$ = {curves['end_shortening_star'][i]:.3g}"
                   for i in curves["shape_index"]]
         title = "deformed shapes"
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(states))))
+    fig, ax = plot.new_figure((7, 3.6))
+    colors = plot._colors("viridis", len(states))
     for color, q, label in zip(colors, states, labels, strict=True):
         plot.draw_state(ax, model, q, color=color, label=label)
     ax.set_aspect("equal")

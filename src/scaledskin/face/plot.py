@@ -1,5 +1,12 @@
-"""Figures of study results (matplotlib, non-interactive backend). Part of the face: only
-:mod:`.io`, :mod:`.reproduce` and the CLI import it."""
+"""Figures of study results. Part of the face: only :mod:`.io`, :mod:`.maps`,
+:mod:`.reproduce` and the CLI import it (and the package root, lazily, for
+:func:`scaledskin.plot`).
+
+Every figure is a :class:`matplotlib.figure.Figure` built without pyplot: drawing or saving
+one never touches the global backend, so a notebook's inline plots keep working after
+:func:`scaledskin.save`, and each ``*_figure`` function's result displays inline where it is
+returned. The ``path`` variants save a figure atomically.
+"""
 
 from __future__ import annotations
 
@@ -7,20 +14,21 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon  # noqa: E402
-
-from ..model.geometry import rotation  # noqa: E402
+from ..model.geometry import rotation
 
 if TYPE_CHECKING:
     from ..model.assembly import Model
     from ..studies.compression import CompressionResult
+    from ..studies.landscape import LandscapeResult
 
-__all__ = ["compression_curve", "curvature", "draw_state", "landscape_curves", "mode_shapes",
-           "plain", "shapes"]
+__all__ = ["compression_curve", "compression_curves_figure", "compression_figure",
+           "curvature", "curvature_figure", "curvature_profiles_figure", "draw_state",
+           "figure", "landscape_curves", "landscape_figure", "mode_shapes",
+           "mode_shapes_figure", "new_figure", "plain", "shapes", "shapes_figure"]
 
 
 def plain(text: str) -> str:
@@ -29,46 +37,89 @@ def plain(text: str) -> str:
     return str(text).replace("$", r"\$")
 
 
-def _save(fig, path: Path) -> Path:
+def new_figure(figsize=(6, 4), nrows: int = 1, ncols: int = 1, **subplots):
+    """A figure and its axes (``squeeze`` as ``Figure.subplots``), laid out tight."""
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplots(nrows, ncols, **subplots)
+
+
+def _save(fig: Figure, path: Path) -> Path:
     """Save atomically (a temporary file renamed): no figure is seen cut short."""
     from .io import atomic
 
     path = Path(path)
-    fig.tight_layout()
-    try:
-        with atomic(path) as partial:
-            fig.savefig(partial, dpi=130, format=path.suffix.lstrip(".") or "png")
-    finally:
-        plt.close(fig)
+    with atomic(path) as partial:
+        fig.savefig(partial, dpi=130, format=path.suffix.lstrip(".") or "png")
     return path
 
 
-def compression_curve(result: CompressionResult, path: Path) -> Path:
+def _colors(name: str, count: int) -> np.ndarray:
+    return matplotlib.colormaps[name](np.linspace(0, 0.9, max(1, count)))
+
+
+def _units(design) -> tuple[str, str]:
+    return design.units.length, design.units.force
+
+
+# --- compression ------------------------------------------------------------------------------
+
+def _compression_axes(ax, result: CompressionResult, label=None, color=None, marks=True):
+    length, force = _units(result.design)
+    line, = ax.plot(result.end_shortening, result.force, "-", lw=1.8, color=color,
+                    label=plain(label or result.design.name or "design"))
+    if marks and result.critical_force is not None:
+        ax.axhline(result.critical_force, color=line.get_color(), ls="--", lw=0.8,
+                   label=f"$F_{{cr}}$ = {result.critical_force:.4g} {plain(force)}")
+    ax.set_xlabel(rf"end shortening $\delta_L$ ({plain(length)})")
+    ax.set_ylabel(rf"axial force $F_L$ ({plain(force)})")
+    ax.grid(alpha=0.3)
+    return line
+
+
+def compression_figure(result: CompressionResult) -> Figure:
     """Axial force against end shortening, with ``F_cr`` and the Euler load marked."""
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(result.end_shortening, result.force, "-", lw=1.8,
-            label=plain(result.design.name or "design"))
+    fig = Figure(figsize=(6, 4), layout="constrained")
+    _draw_compression(fig, result)
+    return fig
+
+
+def _draw_compression(fig, result: CompressionResult) -> None:
+    ax = fig.subplots()
+    _compression_axes(ax, result)
     euler = result.design.membrane.euler_load
     ax.axhline(euler, color="0.5", ls=":", lw=1, label=r"bare Euler load $4\pi^2EI/L_m^2$")
-    if result.critical_force is not None:
-        ax.axhline(result.critical_force, color="C3", ls="--", lw=1,
-                   label=f"$F_{{cr}}$ = {result.critical_force:.4g}")
-    ax.set_xlabel(r"end shortening $\delta_L$")
-    ax.set_ylabel(r"axial force $F_L$")
     ax.set_title(f"compression ({result.status})")
     ax.legend(loc="best", fontsize=8)
-    ax.grid(alpha=0.3)
-    return _save(fig, path)
 
 
-def membrane_line(model: Model, q: np.ndarray) -> np.ndarray:
-    """Current (x, y) of every membrane node, (n, 2), length units."""
-    return model.node_positions(q)
+def compression_curve(result: CompressionResult, path: Path) -> Path:
+    """:func:`compression_figure`, saved to ``path``."""
+    return _save(compression_figure(result), path)
 
+
+def compression_curves_figure(results: dict[str, CompressionResult],
+                              title: str | None = None) -> Figure:
+    """Several compressions on one axes (the paper's figure 4c: Ie, Ii and the bare strip),
+    each with its first contact marked where it has one."""
+    fig, ax = new_figure((6, 4.2))
+    for k, (label, result) in enumerate(results.items()):
+        line = _compression_axes(ax, result, label=label, color=f"C{k % 10}", marks=False)
+        first = result.first_contact_delta_L
+        if first is not None:
+            i = result.state_index(first)
+            ax.plot(first, result.force[i], "o", mec=line.get_color(), mfc="white", ms=6,
+                    label=rf"first contact, $\delta_L$ = {first:.3g}")
+    ax.legend(loc="upper left", fontsize=8)
+    if title:
+        ax.set_title(plain(title))
+    return fig
+
+
+# --- shapes -----------------------------------------------------------------------------------
 
 def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=None):
     """Draw the membrane centre line, the scales and the contact points of one state."""
-    line = membrane_line(model, q)
+    line = model.node_positions(q)
     ax.plot(line[:, 0], line[:, 1], "-", color=color, lw=1.5, label=label)
     for body in model.rigid_bodies:
         centre = q[body.dofs[:2]]
@@ -83,49 +134,138 @@ def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=N
         ax.plot(*contact.point, "o", color="C3", ms=3)
 
 
-def curvature(profile: dict, hinges: dict, end_shortening: float, path: Path) -> Path:
-    """Membrane curvature against position: each free stretch of beams (bonded stretches
-    are rigid, zero) and, for scaled strips, the smeared curvature at each gap."""
-    fig, ax = plt.subplots(figsize=(6.5, 3.5))
-    x, kappa = profile["x"], profile["kappa"]
-    breaks = np.flatnonzero(np.diff(x) > 3.0 * np.median(np.diff(x))) + 1
-    for i, (xs, ks) in enumerate(zip(np.split(x, breaks), np.split(kappa, breaks),
-                                     strict=True)):
-        ax.plot(xs, ks, "-", color="C0", lw=1.0, label="membrane (free stretches)" if i == 0
-                else None)
-    if len(hinges["x"]):
-        ax.plot(hinges["x"], hinges["kappa_smeared"], "o--", color="C3", ms=4, lw=0.8,
-                label="smeared: body rotation / pitch")
-        ax.legend(fontsize=8)
-    ax.axhline(0.0, color="0.6", lw=0.6)
-    ax.set_xlabel("position along the membrane (reference arc length)")
-    ax.set_ylabel(r"curvature $\kappa$")
-    ax.set_title(rf"curvature at $\delta_L$ = {end_shortening:.3g}")
-    ax.grid(alpha=0.3)
-    return _save(fig, path)
+def _shape_axes(ax, design, title: str) -> None:
+    length = plain(design.units.length)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"x ({length})")
+    ax.set_ylabel(f"y ({length})")
+    ax.set_title(title)
+    ax.grid(alpha=0.2)
+
+
+def shapes_figure(result: CompressionResult, count: int = 5) -> Figure:
+    """Deformed shapes at ``count`` states evenly spread over the run (red dots: contacts)."""
+    fig = Figure(figsize=(7, 3.6), layout="constrained")
+    _draw_shapes(fig, result, count)
+    return fig
+
+
+def _draw_shapes(fig, result: CompressionResult, count: int = 5) -> None:
+    ax = fig.subplots()
+    n = len(result.states)
+    picks = sorted({int(round(i)) for i in np.linspace(0, n - 1, min(count, n))})
+    length = plain(result.design.units.length)
+    for color, i in zip(_colors("viridis", len(picks)), picks, strict=True):
+        draw_state(ax, result.model, result.states[i], color=color, contacts=result.contacts[i],
+                   label=rf"$\delta_L$ = {result.end_shortening[i]:.3g} {length}")
+    _shape_axes(ax, result.design, "deformed shapes (red: contacts)")
+    if picks:
+        ax.legend(fontsize=7, loc="best")
 
 
 def shapes(result: CompressionResult, path: Path, count: int = 5) -> Path:
-    """Deformed shapes at ``count`` states evenly spread over the run."""
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    n = len(result.states)
-    picks = sorted({int(round(i)) for i in np.linspace(0, n - 1, min(count, n))})
-    colors = plt.cm.viridis(np.linspace(0, 0.9, len(picks)))
-    for color, i in zip(colors, picks, strict=True):
-        draw_state(ax, result.model, result.states[i], color=color, contacts=result.contacts[i],
-                   label=rf"$\delta_L$ = {result.end_shortening[i]:.3g}")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    ax.legend(fontsize=7, loc="best")
-    ax.set_title("deformed shapes")
-    return _save(fig, path)
+    """:func:`shapes_figure`, saved to ``path``."""
+    return _save(shapes_figure(result, count), path)
 
 
-def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
+# --- curvature --------------------------------------------------------------------------------
+
+#: the spikes of the short gap elements are drawn clipped to this many times the largest
+#: smeared curvature, so that the smeared profile (the paper's figure 4d) stays readable
+SPIKE_CLIP = 3.0
+
+
+def _curvature_axes(ax, profile: dict, hinges: dict, color, label: str, sign: float,
+                    units: str, spikes: bool = True) -> float:
+    """One mode's curvature: the smeared profile over the gaps (body rotations over their
+    pitch) and (``spikes``) the free stretches; returns the largest magnitude drawn."""
+    x, kappa = profile["x"], sign * profile["kappa"]
+    breaks = np.flatnonzero(np.diff(x) > 3.0 * np.median(np.diff(x))) + 1 if len(x) > 1 else []
+    pieces = list(zip(np.split(x, breaks), np.split(kappa, breaks), strict=True))
+    smeared = sign * hinges["kappa_smeared"]
+    scale = float(np.max(np.abs(smeared))) if len(smeared) else 0.0
+    if len(hinges["x"]):
+        ax.plot(hinges["x"], smeared, "o-", color=color, ms=4, lw=1.6,
+                label=f"{plain(label)}: smeared over each gap")
+        # the free stretches: long ones (the ends) as they are, the short gaps as faint spikes
+        limit = SPIKE_CLIP * scale
+        for xs, ks in pieces if spikes else ():
+            ax.plot(xs, np.clip(ks, -limit, limit), "-", color=color, lw=0.6, alpha=0.35)
+        return scale
+    for i, (xs, ks) in enumerate(pieces):
+        ax.plot(xs, ks, "-", color=color, lw=1.5, label=plain(label) if i == 0 else None)
+    return float(np.max(np.abs(kappa))) if len(kappa) else 0.0
+
+
+def curvature_figure(profile: dict, hinges: dict, end_shortening: float,
+                     units: str = "mm") -> Figure:
+    """Membrane curvature against position: the smeared curvature at each gap, for scaled
+    strips, and each free stretch of beams (bonded stretches are rigid)."""
+    fig, ax = new_figure((6.5, 3.5))
+    scale = _curvature_axes(ax, profile, hinges, "C0", "membrane", 1.0, units)
+    _curvature_labels(ax, units, scale, bool(len(hinges["x"])))
+    ax.set_title(rf"curvature at $\delta_L$ = {end_shortening:.3g} {plain(units)}")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _curvature_labels(ax, units: str, scale: float, scaled: bool) -> None:
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel(f"position along the membrane, reference arc length ({plain(units)})")
+    ax.set_ylabel(rf"curvature $\kappa$ (1/{plain(units)})")
+    if scaled is None and scale > 0:  # smeared profiles only
+        ax.set_ylim(-1.3 * scale, 1.3 * scale)
+    elif scaled and scale > 0:
+        ax.set_ylim(-1.3 * SPIKE_CLIP * scale, 1.3 * SPIKE_CLIP * scale)
+        ax.text(0.01, 0.02, f"faint: the beams in the gaps, clipped at {SPIKE_CLIP:g}x the "
+                "smeared peak", transform=ax.transAxes, fontsize=7, color="0.4")
+    ax.grid(alpha=0.3)
+
+
+def curvature(profile: dict, hinges: dict, end_shortening: float, path: Path,
+              units: str = "mm") -> Path:
+    """:func:`curvature_figure`, saved to ``path``."""
+    return _save(curvature_figure(profile, hinges, end_shortening, units), path)
+
+
+def curvature_profiles_figure(results: dict[str, CompressionResult], end_shortening: float,
+                              title: str | None = None) -> Figure:
+    """The curvature of several compressions at one end shortening (the paper's figure 4d:
+    Ie and Ii at 6 mm). Each is signed so that the bow's own curvature is positive (a bow
+    up has negative curvature at its crown), so the modes compare side by side. Scaled
+    strips show the smeared curvature at each gap (the beams inside the short gaps are in
+    the data, not drawn)."""
+    fig, ax = new_figure((6.5, 3.8))
+    scale = 0.0
+    units = "mm"
+    for k, (label, result) in enumerate(results.items()):
+        units = result.design.units.length
+        index = result.state_index(end_shortening)
+        bow = np.sign(result.mid_deflection[index]) or 1.0
+        scale = max(scale, _curvature_axes(
+            ax, result.curvature_at(end_shortening), result.hinge_curvatures_at(end_shortening),
+            f"C{k % 10}", label, -bow, units, spikes=False))
+    _curvature_labels(ax, units, scale, None)
+    ax.set_ylabel(rf"curvature of the bow $-\kappa\,\mathrm{{sign}}(y_{{mid}})$ "
+                  f"(1/{plain(units)})")
+    ax.set_title(plain(title) if title else
+                 rf"curvature at $\delta_L$ = {end_shortening:.3g} {plain(units)}")
+    ax.legend(fontsize=8, loc="upper right")
+    return fig
+
+
+# --- landscapes -------------------------------------------------------------------------------
+
+def landscape_figure(results, labels=None, title=None) -> Figure:
     """``U*`` and ``F_T*`` against ``delta_T*`` (the paper's figures 5-7, 9, 10), modes
-    marked: filled for stable, open for unstable."""
-    fig, (ax_u, ax_f) = plt.subplots(2, 1, figsize=(6, 6.4), sharex=True)
+    marked and named: filled for stable, open for unstable."""
+    fig = Figure(figsize=(6, 6.4), layout="constrained")
+    _draw_landscapes(fig, results, labels, title)
+    return fig
+
+
+def _draw_landscapes(fig, results, labels=None, title=None) -> None:
+    ax_u, ax_f = fig.subplots(2, 1, sharex=True)
     for k, result in enumerate(results):
         label = plain(labels[k] if labels else (result.design.name or "design"))
         line, = ax_u.plot(result.delta_T_star, result.U_star, "-", lw=1.5, color=f"C{k % 10}",
@@ -135,33 +275,72 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
             face = line.get_color() if mode.stable else "white"
             ax_u.plot(mode.delta_T_star, mode.U_star, "o", mec=line.get_color(), mfc=face, ms=6)
             ax_f.plot(mode.delta_T_star, 0.0, "o", mec=line.get_color(), mfc=face, ms=6)
+            if k == 0 and mode.kind:
+                ax_u.annotate(mode.kind, (mode.delta_T_star, mode.U_star), fontsize=8,
+                              xytext=(0, 7), textcoords="offset points", ha="center")
     ax_f.axhline(0.0, color="0.5", lw=0.7)
     ax_u.set_ylabel(r"$U^* = U / U_0$")
     ax_f.set_ylabel(r"$F_T^* = F_T L_m^2 / EI$")
-    ax_f.set_xlabel(r"$\delta_T^* = \delta_T / L_m$")
-    finite = np.concatenate([r.F_T_star for r in results])
+    ax_f.set_xlabel(r"$\delta_T^* = \delta_T / L_m$ (mid-point, + toward +y)")
+    finite = np.concatenate([r.F_T_star for r in results]) if results else np.zeros(0)
     span = np.percentile(np.abs(finite), 90) if len(finite) else 1.0
-    ax_f.set_ylim(-1.5 * span, 1.5 * span)
+    if span > 0:
+        ax_f.set_ylim(-1.5 * span, 1.5 * span)
     ax_u.legend(fontsize=8)
     ax_u.set_title(plain(title) if title else
                    "energy landscape (filled: stable mode, open: unstable)")
     for ax in (ax_u, ax_f):
         ax.grid(alpha=0.3)
-    return _save(fig, path)
 
 
-def mode_shapes(result, path: Path) -> Path:
-    """The shape at each mode found along the probe."""
-    fig, ax = plt.subplots(figsize=(7, 3.6))
+def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
+    """:func:`landscape_figure`, saved to ``path``."""
+    return _save(landscape_figure(results, labels, title), path)
+
+
+def mode_shapes_figure(result: LandscapeResult) -> Figure:
+    """The shape at each mode found along the probe, at the mode's own equilibrium state
+    (the probe state nearest it)."""
+    fig = Figure(figsize=(7, 3.6), layout="constrained")
+    _draw_mode_shapes(fig, result)
+    return fig
+
+
+def _draw_mode_shapes(fig, result: LandscapeResult) -> None:
+    ax = fig.subplots()
     n = result.model.n_dof
-    colors = plt.cm.tab10(np.arange(max(1, len(result.modes))))
-    for color, mode in zip(colors, result.modes, strict=False):
+    for color, mode in zip(_colors("tab10", len(result.modes)), result.modes, strict=False):
         i = int(np.argmin(np.abs(result.delta_T_star - mode.delta_T_star)))
         draw_state(ax, result.model, result.states[i][:n], color=color,
                    contacts=result.contacts[i],
-                   label=f"{mode.kind} at {mode.delta_T_star:+.3f} "
-                         f"({'stable' if mode.stable else 'unstable'})")
-    ax.set_aspect("equal")
-    ax.legend(fontsize=7)
-    ax.set_title("modes along the probe")
-    return _save(fig, path)
+                   label=f"{mode.kind} at {mode.delta_T_star:+.3f} ({mode.verdict})")
+    _shape_axes(ax, result.design, "modes along the probe (red: contacts)")
+    if result.modes:
+        ax.legend(fontsize=7)
+
+
+def mode_shapes(result: LandscapeResult, path: Path) -> Path:
+    """:func:`mode_shapes_figure`, saved to ``path``."""
+    return _save(mode_shapes_figure(result), path)
+
+
+def figure(result) -> Figure:
+    """The figure of one study result, for a notebook: a compression's force curve above
+    its shapes, or a landscape's ``U*`` and ``F_T*`` above its mode shapes."""
+    from ..studies.compression import CompressionResult
+    from ..studies.landscape import LandscapeResult
+
+    if isinstance(result, CompressionResult):
+        fig = Figure(figsize=(7, 7.6), layout="constrained")
+        top, bottom = fig.subfigures(2, 1, height_ratios=[4, 3.6])
+        _draw_compression(top, result)
+        _draw_shapes(bottom, result)
+    elif isinstance(result, LandscapeResult):
+        fig = Figure(figsize=(7, 10), layout="constrained")
+        top, bottom = fig.subfigures(2, 1, height_ratios=[6.4, 3.6])
+        _draw_landscapes(top, [result])
+        _draw_mode_shapes(bottom, result)
+    else:
+        raise TypeError(f"scaledskin.plot draws the result of compress() or landscape(), not "
+                        f"{type(result).__name__}")
+    return fig

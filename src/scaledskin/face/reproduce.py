@@ -17,14 +17,16 @@ from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
+import numpy as np
+
 from ..paper.calibration import calibrated_bond
-from ..paper.figures import BARE_FIGURES, Figure
+from ..paper.figures import BARE_FIGURES, CompressionPanel, Figure
 from ..paper.figures import FIGURES as STUDIES
 from ..paper.findings import Finding
 from ..paper.tolerances import resolved
 from ..sweeps.workers import watch_parent
 from . import plot
-from .io import save
+from .io import save, write_csv
 from .report import Report, write_report
 
 __all__ = ["CALIBRATED", "STUDIES", "reproduce", "run_study", "write_figure"]
@@ -50,7 +52,35 @@ def write_figure(figure: Figure, out: Path) -> list[Finding]:
     for panel in figure.panels:
         plot.landscape_curves(list(panel.results.values()), out / f"{panel.name}.png",
                               labels=list(panel.results), title=panel.title)
+    for panel in figure.compression_panels:
+        write_compression_panel(panel, out)
     return list(figure.findings)
+
+
+def write_compression_panel(panel: CompressionPanel, out: Path) -> list[Path]:
+    """``{name}.png`` and its data ``{name}.csv`` (one row per point, the curve named in
+    column ``curve``): the force curves, or the curvature profiles at ``curvature_at``
+    (``kind`` ``smeared`` at each gap, ``beam`` along each free element)."""
+    if panel.curvature_at is None:
+        fig = plot.compression_curves_figure(panel.results, panel.title)
+        rows = [(label, t, f) for label, r in panel.results.items()
+                for t, f in zip(r.end_shortening, r.force, strict=True)]
+        names = ["curve", "delta_L", "F_L"]
+    else:
+        fig = plot.curvature_profiles_figure(panel.results, panel.curvature_at, panel.title)
+        rows = []
+        for label, r in panel.results.items():
+            hinges = r.hinge_curvatures_at(panel.curvature_at)
+            profile = r.curvature_at(panel.curvature_at)
+            rows += [(label, "smeared", x, k) for x, k in
+                     zip(hinges["x"], hinges["kappa_smeared"], strict=True)]
+            rows += [(label, "beam", x, k) for x, k in
+                     zip(profile["x"], profile["kappa"], strict=True)]
+        names = ["curve", "kind", "x", "kappa"]
+    columns = list(zip(*rows, strict=True)) if rows else [[] for _ in names]
+    data = write_csv(out / f"{panel.name}.csv",
+                     {n: np.array(c, dtype=object) for n, c in zip(names, columns, strict=True)})
+    return [data, plot._save(fig, out / f"{panel.name}.png")]
 
 
 def run_study(name: str, out: Path, bond: dict | None = None,

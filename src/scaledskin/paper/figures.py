@@ -19,7 +19,7 @@ from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
 from .tolerances import resolved
 
-__all__ = ["BARE_FIGURES", "FIGURES", "Figure", "LandscapePanel", "Saved"]
+__all__ = ["BARE_FIGURES", "FIGURES", "CompressionPanel", "Figure", "LandscapePanel", "Saved"]
 
 STEPS = 120  # probe steps per landscape (resolution 0.0045 in delta_T*)
 JAM_STEPS = 60  # for the one-face studies, where several designs jam
@@ -66,6 +66,27 @@ class LandscapePanel:
 
 
 @dataclass(frozen=True)
+class CompressionPanel:
+    """Compressions drawn together as ``{name}.png`` with their data in ``{name}.csv``: the
+    force curves (figure 4c), or, with ``curvature_at``, the curvature profiles at that end
+    shortening (figure 4d).
+
+    Attributes
+    ----------
+    name, title : str
+    results : dict of str to CompressionResult
+        Label (legend entry) to result, in drawing order.
+    curvature_at : float or None
+        End shortening (length units) of the curvature profiles; None: force curves.
+    """
+
+    name: str
+    title: str
+    results: dict[str, CompressionResult]
+    curvature_at: float | None = None
+
+
+@dataclass(frozen=True)
 class Figure:
     """What one figure of the paper computed.
 
@@ -77,18 +98,22 @@ class Figure:
         Every result to write, the panels' landscapes included.
     panels : tuple of LandscapePanel
         The landscape figures to draw.
+    compression_panels : tuple of CompressionPanel
+        The compression figures to draw.
     """
 
     findings: tuple[Finding, ...]
     saved: tuple[Saved, ...] = ()
     panels: tuple[LandscapePanel, ...] = ()
+    compression_panels: tuple[CompressionPanel, ...] = ()
 
 
 def _figure(findings: list[Finding], saved: tuple[Saved, ...] = (),
-            panels: tuple[LandscapePanel, ...] = ()) -> Figure:
+            panels: tuple[LandscapePanel, ...] = (),
+            compression_panels: tuple[CompressionPanel, ...] = ()) -> Figure:
     """A :class:`Figure` whose ``saved`` also lists every landscape of its panels."""
     from_panels = tuple(Saved(p.folder(label), r) for p in panels for label, r in p.results.items())
-    return Figure(tuple(findings), saved + from_panels, panels)
+    return Figure(tuple(findings), saved + from_panels, panels, compression_panels)
 
 
 def _landscapes(name: str, designs: dict, title: str, steps: int = STEPS) -> LandscapePanel:
@@ -165,7 +190,13 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
         Finding("P4", "curvature at delta_L = 6 mm", "Ii near-uniform, Ie localised",
                 f"Ii gaps {np.round(k_ii, 3).tolist()}; Ie {np.round(k_ie, 3).tolist()} (1/mm)",
                 uniform and localised),
-    ], saved=tuple(Saved(f"fig4_{mode}", run, profile_at=6.0) for mode, run in runs.items()))
+    ], saved=tuple(Saved(f"fig4_{mode}", run, profile_at=6.0) for mode, run in runs.items())
+       + (Saved("fig4_bare", bare),),
+       compression_panels=(
+           CompressionPanel("fig4c", "scaled strip (six scales, one face) and bare strip",
+                            {"mode Ie": ie, "mode Ii": ii, "bare membrane": bare}),
+           CompressionPanel("fig4d", "modes Ie and Ii at 6 mm of end shortening",
+                            {"mode Ie": ie, "mode Ii": ii}, curvature_at=6.0)))
 
 
 def fig5(bond: dict | None = None, tolerances: dict | None = None) -> Figure:

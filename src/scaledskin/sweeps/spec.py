@@ -228,10 +228,10 @@ class StudySpec(_Strict):
 
 def design_id(design: Design, study: StudySpec) -> str:
     """Content hash of everything a design's result depends on: the complete design (its
-    name aside, a label, and ``mesh.max_elements``, a guard) and the study with its
+    name and units aside, labels, and ``mesh.max_elements``, a guard) and the study with its
     settings. 16 hex digits of SHA-256 over
     canonical JSON; the software version is recorded beside the result, not hashed."""
-    data = {k: v for k, v in design.to_dict().items() if k != "name"}
+    data = {k: v for k, v in design.to_dict().items() if k not in ("name", "units")}
     # a guard, not physics: the same design meshed the same way under a higher ceiling
     data["mesh"] = {k: v for k, v in data.get("mesh", {}).items() if k != "max_elements"}
     content = {"design": data, "study": study.to_dict()}

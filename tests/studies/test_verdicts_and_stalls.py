@@ -1,0 +1,77 @@
+"""Answers that must not mislead (issue 11): a landscape's verdicts do not depend on the
+probe's steps; a path that stalls against closed gaps ends with a clear status, no critical
+force and a warning of the strain; a mode says when its two stability checks disagree."""
+
+import numpy as np
+import pytest
+
+import scaledskin
+from scaledskin import Status
+from scaledskin.studies.landscape import Mode
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def strip_landscapes():
+    strip = scaledskin.load_design(ROOT / "examples" / "paper_strip.toml")
+    return {steps: scaledskin.landscape(strip, steps=steps) for steps in (8, 16, 24, 40, 60, 120)}
+
+
+def test_the_bare_strips_verdicts_do_not_depend_on_the_probe_steps(strip_landscapes):
+    # the exact elastica: mode I on either side is stable, the antisymmetric mode II between
+    # them unstable (the paper's figure 5); 16 and 24 steps once called the left I unstable
+    for steps, result in strip_landscapes.items():
+        assert [(m.kind, m.stable) for m in result.modes] == [
+            ("I", True), ("II", False), ("I", True)], steps
+        assert all(m.checks_agree and m.refined for m in result.modes), steps
+
+
+def test_the_bare_strips_modes_sit_at_the_same_places_at_any_probe_steps(strip_landscapes):
+    positions = np.array([[m.delta_T_star for m in r.modes] for r in strip_landscapes.values()])
+    energies = np.array([[m.U_star for m in r.modes] for r in strip_landscapes.values()])
+    # refined equilibria: the spread is the refinement's tolerance, not the probe's step
+    assert np.ptp(positions, axis=0).max() < 1e-6
+    assert np.ptp(energies, axis=0).max() < 1e-6
+
+
+def test_a_mode_whose_checks_disagree_says_so():
+    agree = Mode("I", 0.2, 1.0, stable=True, stable_from_slope=True, lowest_eigenvalue=1.0)
+    split = Mode("I", 0.2, 1.0, stable=True, stable_from_slope=False, lowest_eigenvalue=1.0)
+    assert agree.verdict == "stable" and agree.checks_agree
+    assert split.verdict == "stable (the slope of F_T says unstable)"
+    assert not split.to_dict()["checks_agree"]
+    assert Mode.from_dict(split.to_dict()) == split
+
+
+@pytest.fixture(scope="module")
+def stalled():
+    # ten scales on the bottom face with 0.1 mm gaps (issue 11): the gaps close at once and
+    # the 1.1 mm of free membrane is squeezed to nothing; before, 87 rows piled up at one
+    # delta_L and F_cr read -5.8
+    design = scaledskin.design_from_dict({
+        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+        "scales": [{"face": "bottom", "count": 10, "thickness": 2.5, "gap": 0.1,
+                    "contact_modulus": 3000.0}]})
+    return scaledskin.compress(design, to=15.0, steps=30)
+
+
+def test_a_stalled_compression_ends_with_a_clear_status(stalled):
+    assert stalled.status is Status.DIVERGED
+    assert "stalled" in stalled.message
+    # no sub-step is shorter than the nominal step (0.5) over 2^max_cuts
+    assert np.diff(stalled.end_shortening).min() >= 0.5 / 2**10
+
+
+def test_a_stalled_compression_has_no_critical_force_and_warns_of_its_strain(stalled):
+    assert stalled.critical_force is None  # the gaps close before any buckling knee
+    assert stalled.membrane_strain.max() > 0.5  # the free gaps carry nearly all of E A
+    assert "membrane strain passes limits.membrane_strain = 0.2" in stalled.warnings[0]
+
+
+def test_a_compression_within_the_limits_has_no_warning():
+    strip = scaledskin.load_design(ROOT / "examples" / "paper_strip.toml")
+    result = scaledskin.compress(strip, to=2.0, steps=20)
+    assert result.warnings == ()
+    # the bare strip's axial strain stays near its pre-buckling F_cr / E A = 0.16 / 63
+    assert result.membrane_strain.max() < 0.01
