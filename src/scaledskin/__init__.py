@@ -22,6 +22,7 @@ from .design import Mesh as Mesh
 from .design import ScaleGroup as ScaleGroup
 from .design import design_from_dict as design_from_dict
 from .design import load_design as load_design
+from .paper.designs import normalised_design as normalised_design
 from .solve.newton import SolverSettings as SolverSettings
 from .solve.status import Status as Status
 from .solve.status import StudyArgumentError as StudyArgumentError
@@ -51,6 +52,20 @@ def plot(result: CompressionResult | LandscapeResult):
     from .face.plot import figure  # the face (matplotlib) loads only when drawn
 
     return figure(result)
+
+
+def load_result(directory) -> CompressionResult | LandscapeResult:
+    """Read back a study written by :func:`save` (its design, status, arrays, deformed
+    states and a rebuilt model), to plot, profile or save again without recomputing.
+
+    Raises
+    ------
+    FileNotFoundError
+        The folder holds no complete study.
+    """
+    from .face.io import load_result as load  # the face loads only when files are read
+
+    return load(directory)
 
 
 def save(result: CompressionResult | LandscapeResult, directory, **options):

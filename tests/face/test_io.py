@@ -25,7 +25,8 @@ def test_save_a_compression(tmp_path, compression):
     out = scaledskin.save(compression, str(tmp_path / "c"))
     assert out == tmp_path / "c"
     assert sorted(p.name for p in out.iterdir()) == [
-        "compression.csv", "compression.png", "contacts.csv", "shapes.png", "summary.json"]
+        "compression.csv", "compression.png", "contacts.csv", "shapes.png", "states.npz",
+        "summary.json"]
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["status"] == "converged" and "profile_delta_L" not in summary
 

@@ -31,7 +31,7 @@ def test_reproduce_one_figure_writes_its_data_and_the_report(tmp_path):
     assert (tmp_path / "fig5" / "bare" / "modes.json").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig5", "fig5.png", "report.md"]
     assert sorted(p.name for p in (tmp_path / "fig5" / "bare").iterdir()) == [
-        "landscape.csv", "landscape.png", "modes.json", "shapes.png"]
+        "landscape.csv", "landscape.png", "modes.json", "shapes.png", "states.npz"]
 
 
 def test_unknown_study_is_refused(tmp_path):
@@ -58,7 +58,8 @@ def test_a_figure_is_data_the_face_writes_it(tmp_path, monkeypatch):
     out.mkdir()
     assert write_figure(figure, out) == list(figure.findings)
     assert sorted(p.name for p in (out / "fig2b_bare_compression").iterdir()) == [
-        "compression.csv", "compression.png", "contacts.csv", "shapes.png", "summary.json"]
+        "compression.csv", "compression.png", "contacts.csv", "shapes.png", "states.npz",
+        "summary.json"]
 
 
 def test_a_panels_landscapes_are_saved_in_its_folder():

@@ -127,6 +127,17 @@ def _argument_error(exc: StudyArgumentError) -> None:
     _fail(f"{option}: {exc}" if option and not isinstance(exc, StudyTooLarge) else str(exc))
 
 
+def _advance(bar):
+    """A study's ``progress(done, total)`` shown on a tqdm bar."""
+
+    def advance(done: int, total: int) -> None:
+        if bar.total != total:
+            bar.total = total
+        bar.update(done - bar.n)
+
+    return advance
+
+
 def _check(check) -> None:
     """Run a study's argument check (before any file is touched); exit 2 if it fails."""
     try:
@@ -200,7 +211,7 @@ def compress_command(design_file: Path, to: float, steps: int, out: Path,
         result = _run_study(
             "compression", out,
             lambda: compress(design, to=to, steps=steps, max_seconds=max_seconds,
-                             allow_large=allow_large, progress=lambda k: bar.update(k - bar.n)),
+                             allow_large=allow_large, progress=_advance(bar)),
             profile_at=profile_at)
     f_cr, first = result.critical_force, result.first_contact_delta_L
     reached = (f"{len(result.end_shortening)} states to delta_L = "
@@ -246,7 +257,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
             "landscape", out,
             lambda: landscape(design, end_shortening_star=star, steps=steps,
                               max_seconds=max_seconds, allow_large=allow_large,
-                              progress=bar.update))
+                              progress=_advance(bar)))
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({m.verdict})" for m in result.modes)
     click.echo(f"{result.status}{' (jammed)' if result.jammed else ''}: modes {modes or 'none'}; "
                f"files in {out}")

@@ -20,8 +20,8 @@ from .._version import __version__
 from ..studies.compression import CompressionResult
 from ..studies.landscape import LandscapeResult
 
-__all__ = ["OutputBusy", "atomic", "output_lock", "save", "save_compression", "save_landscape",
-           "write_csv", "write_json"]
+__all__ = ["OutputBusy", "atomic", "load_result", "output_lock", "save", "save_compression",
+           "save_landscape", "write_csv", "write_json", "write_npz"]
 
 
 def save(result: CompressionResult | LandscapeResult, directory: str | Path,
@@ -104,7 +104,20 @@ SUMMARIES = ("summary.json", "modes.json")
 #: holds one run's summary beside another run's files, even after a run killed half way
 STUDY_FILES = SUMMARIES + (
     "compression.csv", "contacts.csv", "curvature.csv", "hinge_curvature.csv",
-    "compression.png", "curvature.png", "shapes.png", "landscape.csv", "landscape.png")
+    "compression.png", "curvature.png", "shapes.png", "landscape.csv", "landscape.png",
+    "states.npz")
+
+
+def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
+    """Write ``arrays`` as one compressed ``.npz``, atomically (exact floats: what
+    :func:`load_result` reads back)."""
+    with atomic(path) as partial, partial.open("wb") as handle:
+        np.savez_compressed(handle, **{k: np.asarray(v) for k, v in arrays.items()})
+    return path
+
+
+def _states(result, n_dof: int) -> np.ndarray:
+    return np.array(result.states) if len(result.states) else np.zeros((0, n_dof))
 
 
 def _begin(directory: Path) -> None:
@@ -189,21 +202,8 @@ def _format(value: Any) -> str:
 
 
 def compression_columns(result: CompressionResult) -> dict[str, np.ndarray]:
-    """The columns of ``compression.csv``."""
-    return {
-        "delta_L": result.end_shortening,
-        "delta_L_star": result.end_shortening_star,
-        "F_L": result.force,
-        "F_L_star": result.force_star,
-        "U": result.energy,
-        "U_membrane": result.membrane_energy,
-        "U_contact": result.contact_energy,
-        "y_mid": result.mid_deflection,
-        "n_contacts": result.n_contacts,
-        "membrane_strain": result.membrane_strain,
-        "stable": result.stable,
-        "iterations": result.iterations,
-    }
+    """The columns of ``compression.csv`` (:meth:`CompressionResult.columns`)."""
+    return result.columns()
 
 
 def compression_summary(result: CompressionResult) -> dict[str, Any]:
@@ -261,8 +261,11 @@ def save_compression(result: CompressionResult, directory: str | Path,
 
     directory = Path(directory)
     _begin(directory)
-    written = [write_csv(directory / "compression.csv", compression_columns(result)),
-               write_csv(directory / "contacts.csv", contact_columns(result))]
+    columns = compression_columns(result)
+    written = [write_csv(directory / "compression.csv", columns),
+               write_csv(directory / "contacts.csv", contact_columns(result)),
+               write_npz(directory / "states.npz",
+                         {"states": _states(result, result.model.n_dof), **columns})]
     summary = compression_summary(result)
     if profile_at is not None and len(result.states):
         index = result.state_index(profile_at)
@@ -294,14 +297,8 @@ def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
 
 
 def landscape_columns(result: LandscapeResult) -> dict[str, np.ndarray]:
-    """The columns of ``landscape.csv``."""
-    return {
-        "delta_T_star": result.delta_T_star,
-        "F_T_star": result.F_T_star,
-        "U_star": result.U_star,
-        "n_contacts": result.n_contacts,
-        "branch": result.branch,
-    }
+    """The columns of ``landscape.csv`` (:meth:`LandscapeResult.columns`)."""
+    return result.columns()
 
 
 def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
@@ -341,7 +338,10 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
 
     directory = Path(directory)
     _begin(directory)
-    written = [write_csv(directory / "landscape.csv", landscape_columns(result))]
+    columns = landscape_columns(result)
+    written = [write_csv(directory / "landscape.csv", columns),
+               write_npz(directory / "states.npz",
+                         {"states": _states(result, result.model.n_dof + 1), **columns})]
     if len(result.delta_T_star):
         written += [plot.landscape_curves([result], directory / "landscape.png"),
                     plot.mode_shapes(result, directory / "shapes.png")]
@@ -349,3 +349,73 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
     summary["files"] = sorted(p.name for p in written)
     write_json(directory / "modes.json", summary)
     return directory
+
+
+def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
+    """Read back a study saved by :func:`save`: the design, the status, every array exactly
+    (from ``states.npz``), the deformed states, and the model rebuilt from the design, so
+    the result plots, profiles and saves as the original did. A landscape's start
+    compression is not saved (``start`` is None).
+
+    Parameters
+    ----------
+    directory : str or Path
+        A folder written by :func:`save` (``summary.json`` or ``modes.json`` in it).
+
+    Raises
+    ------
+    FileNotFoundError
+        The folder holds no complete study (its summary is written last).
+    ValueError
+        The files do not belong together (another version's, edited by hand).
+    """
+    from ..design import design_from_dict
+    from ..model.assembly import build_model
+    from ..model.energy import evaluate
+    from ..solve.newton import SolverSettings
+    from ..solve.status import Status
+    from ..studies.landscape import Mode
+
+    directory = Path(directory)
+    kind = next((name for name in SUMMARIES if (directory / name).is_file()), None)
+    if kind is None:
+        raise FileNotFoundError(f"{directory}: no summary.json or modes.json, so no complete "
+                                "study (a run writes its summary last)")
+    summary = json.loads((directory / kind).read_text(encoding="utf-8"))
+    design = design_from_dict(summary["design"], source=str(directory / kind))
+    with np.load(directory / "states.npz") as data:
+        arrays = {k: data[k] for k in data.files}
+    model = build_model(design)
+    states = tuple(arrays.pop("states"))
+    n = model.n_dof
+    if any(len(q) not in (n, n + 1) for q in states):
+        raise ValueError(f"{directory}: the states do not fit the design's model ({n} DOFs)")
+    contacts = tuple(evaluate(model, q[:n], False).contacts for q in states)
+    settings = SolverSettings(**summary["study"]["settings"])
+    version = summary["software"]["version"]
+    status, message = Status(summary["status"]), summary.get("message") or ""
+    if kind == "summary.json":
+        study = summary["study"]
+        return CompressionResult(
+            design=design, model=model, end_shortening=arrays["delta_L"],
+            force=arrays["F_L"], energy=arrays["U"], membrane_energy=arrays["U_membrane"],
+            contact_energy=arrays["U_contact"], mid_deflection=arrays["y_mid"],
+            n_contacts=arrays["n_contacts"], stable=arrays["stable"].astype(bool),
+            iterations=arrays["iterations"], states=states, contacts=contacts,
+            membrane_strain=arrays["membrane_strain"], status=status, message=message,
+            cuts=int(summary.get("step_cuts", 0)),
+            bifurcations=tuple(summary.get("bifurcations_delta_L", ())),
+            requested_to=float(study["to"]), requested_steps=int(study["steps"]),
+            settings=settings, version=version)
+    return LandscapeResult(
+        design=design, model=model,
+        end_shortening_star=float(summary["study"]["end_shortening_star"]),
+        delta_T_star=arrays["delta_T_star"], F_T_star=arrays["F_T_star"],
+        U_star=arrays["U_star"], n_contacts=arrays["n_contacts"], branch=arrays["branch"],
+        states=states, contacts=contacts,
+        modes=tuple(Mode.from_dict(m) for m in summary["modes"]),
+        bifurcations=tuple(b["delta_T_star"] for b in summary["bifurcations"]),
+        jammed=bool(summary["jammed"]), status=status, message=message,
+        U0=float("nan") if summary["U0"] is None else float(summary["U0"]),
+        settings=settings, version=version, start=None, jam=summary.get("jam"),
+        reached_mirror=bool(summary.get("reached_mirror", True)))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from ..design import Design, design_from_dict
 
-__all__ = ["PAPER_MEMBRANE", "bare_strip", "paper_experiment"]
+__all__ = ["PAPER_MEMBRANE", "bare_strip", "normalised", "normalised_design", "paper_experiment"]
 
 PAPER_MEMBRANE = {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}
 CONTACT_MODULUS = 3000.0
@@ -52,3 +52,7 @@ def normalised(count: int, thickness_star: float, *, gap_star: float | None = No
                     "gap": gap_star * length, "contact_modulus": CONTACT_MODULUS}],
         "imperfection": {"curvature_star": curvature_star},
     }, bond))
+
+
+#: the public name of :func:`normalised` (``scaledskin.normalised_design``)
+normalised_design = normalised

@@ -27,7 +27,7 @@ from .fast_newton import CompiledNewton
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
 from .size import check_size
 
-__all__ = ["CompressionResult", "check_arguments", "compress", "critical_force"]
+__all__ = ["CompressionResult", "check_arguments", "compress", "critical_force", "data_frame"]
 
 
 def _compiled(model: Model) -> CompiledNewton | None:
@@ -90,7 +90,18 @@ def critical_force(end_shortening: np.ndarray, force: np.ndarray) -> float | Non
     return value
 
 
-@dataclass(frozen=True)
+def data_frame(columns: dict[str, np.ndarray]):
+    """A pandas DataFrame of ``columns`` (pandas is the ``sweep`` extra: a clear error where
+    it is missing)."""
+    try:
+        import pandas
+    except ImportError:  # pragma: no cover - pandas is installed with the extra
+        raise ImportError("to_pandas() needs pandas: pip install pandas (or the sweep "
+                          "extra, pip install 'scaledskin[sweep]')") from None
+    return pandas.DataFrame({name: np.asarray(values) for name, values in columns.items()})
+
+
+@dataclass(frozen=True, repr=False)
 class CompressionResult:
     """One compression run: arrays with one entry per converged state.
 
@@ -133,6 +144,32 @@ class CompressionResult:
     def end_shortening_star(self) -> np.ndarray:
         """``delta_L / L_m``."""
         return self.end_shortening / self.design.membrane.length
+
+    def __repr__(self) -> str:
+        span = (f"delta_L {self.end_shortening[0]:.4g} to {self.end_shortening[-1]:.4g}"
+                if len(self.end_shortening) else "no state")
+        f_cr = self.critical_force
+        return (f"<CompressionResult {self.design.name or 'design'!r}: {self.status}, "
+                f"{len(self.end_shortening)} states, {span}, F_cr "
+                + (f"{f_cr:.4g}" if f_cr is not None else "none")
+                + f", mode {self.mode or '-'}>")
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """One array per quantity, one entry per converged state (``compression.csv``):
+        ``delta_L``, ``delta_L_star``, ``F_L``, ``F_L_star``, energies, ``y_mid``,
+        ``n_contacts``, ``membrane_strain``, ``stable``, ``iterations``."""
+        return {
+            "delta_L": self.end_shortening, "delta_L_star": self.end_shortening_star,
+            "F_L": self.force, "F_L_star": self.force_star, "U": self.energy,
+            "U_membrane": self.membrane_energy, "U_contact": self.contact_energy,
+            "y_mid": self.mid_deflection, "n_contacts": self.n_contacts,
+            "membrane_strain": self.membrane_strain, "stable": self.stable,
+            "iterations": self.iterations,
+        }
+
+    def to_pandas(self):
+        """:meth:`columns` as a pandas DataFrame, one row per converged state."""
+        return data_frame(self.columns())
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -233,7 +270,8 @@ def compress(design: Design, to: float, steps: int = 100,
         Number of equal steps (each may be cut adaptively).
     settings : SolverSettings, optional
     progress : callable, optional
-        Called with the index of each completed step.
+        ``progress(done, total)`` after each requested step: steps done, steps in all
+        (the same call as :func:`~.landscape.landscape`'s).
     max_seconds : float, optional
         Time budget, seconds: past it the study ends with status ``interrupted``, every
         state converged so far kept.
@@ -251,8 +289,8 @@ def compress(design: Design, to: float, steps: int = 100,
     with np.errstate(under="ignore"), time_budget(max_seconds):
         model = build_model(design)
         targets = np.linspace(0.0, to, int(steps) + 1)
-        path = follow_path(compression_problem(model), model.q_ref, targets, settings,
-                           progress)
+        tick = (lambda k: progress(k, int(steps))) if progress is not None else None
+        path = follow_path(compression_problem(model), model.q_ref, targets, settings, tick)
     result = _result(design, model, path, to, steps, settings)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)

@@ -36,7 +36,7 @@ from ..solve.path import follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument
-from .compression import CompressionResult, compress, compression_problem
+from .compression import CompressionResult, compress, compression_problem, data_frame
 from .observables import classify_mode, limit_values
 from .size import check_size
 
@@ -116,9 +116,13 @@ class Mode:
                    refined=data.get("refined", False))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class LandscapeResult:
-    """The probe path (sorted by ``delta_T*``), its modes, bifurcations and verdicts."""
+    """The probe path (sorted by ``delta_T*``), its modes, bifurcations and verdicts.
+
+    ``branch`` says which sweep reached each probe state: 1 the sweep across, from the
+    start mode I toward and past its mirror image, 0 the sweep outward, beyond the start.
+    """
 
     design: Design
     model: Model = field(repr=False)
@@ -147,6 +151,33 @@ class LandscapeResult:
     #: whether the probe carried the strip to the mirrored mode I (False: it jammed, or
     #: the solver failed on the way: see ``status``)
     reached_mirror: bool = True
+
+    def __repr__(self) -> str:
+        modes = ", ".join(f"{m.kind} {m.delta_T_star:+.3f} {m.verdict}" for m in self.modes)
+        return (f"<LandscapeResult {self.design.name or 'design'!r}: {self.status}"
+                f"{' (jammed)' if self.jammed else ''}, {len(self.delta_T_star)} probe states "
+                f"at delta_L* = {self.end_shortening_star:g}, modes: {modes or 'none'}; "
+                f"mode II {self.mode_ii_verdict}>")
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """One array per quantity, one entry per probe state (``landscape.csv``):
+        ``delta_T_star``, ``F_T_star``, ``U_star``, ``n_contacts``, ``branch``."""
+        return {"delta_T_star": self.delta_T_star, "F_T_star": self.F_T_star,
+                "U_star": self.U_star, "n_contacts": self.n_contacts, "branch": self.branch}
+
+    def to_pandas(self):
+        """:meth:`columns` as a pandas DataFrame, one row per probe state."""
+        return data_frame(self.columns())
+
+    def modes_to_pandas(self):
+        """The modes as a pandas DataFrame, one row each (barriers as ``barrier_left`` and
+        ``barrier_right``, in ``U0``)."""
+        rows = [{**{k: v for k, v in m.to_dict().items() if k != "barriers"},
+                 "barrier_left": m.barriers.get("left"), "barrier_right": m.barriers.get("right")}
+                for m in self.modes]
+        names = ["kind", "delta_T_star", "U_star", "stable", "stable_from_slope", "checks_agree",
+                 "lowest_eigenvalue_scaled", "refined", "barrier_left", "barrier_right"]
+        return data_frame({n: np.array([r[n] for r in rows], dtype=object) for n in names})
 
     @property
     def mode_ii(self) -> Mode | None:
@@ -359,8 +390,7 @@ def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None)
                 return Status.JAMMED
         return None
 
-    tick = (lambda k: progress(1)) if progress is not None else None
-    path = follow_path(problem, q_start, targets, settings, progress=tick, stop=jammed)
+    path = follow_path(problem, q_start, targets, settings, progress=progress, stop=jammed)
     return path, (crossed[0] if crossed else None)
 
 
@@ -383,7 +413,9 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
         ``reach delta_T0``.
     settings : SolverSettings, optional
     progress : callable, optional
-        Called with 1 after each probe step (about ``steps`` calls in all).
+        ``progress(done, total)`` after each step of the start compression and of the
+        probe: steps done, steps in all (the same call as
+        :func:`~.compression.compress`'s).
     max_seconds : float, optional
         Time budget, seconds: past it the study ends with status ``interrupted``, with the
         probe states converged so far (modes among them are not refined).
@@ -421,8 +453,12 @@ def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 12
     settings = settings or PROBE_SETTINGS
     length = design.membrane.length
     delta_l = end_shortening_star * length
-    start = compress(design, to=delta_l, steps=_compression_steps(end_shortening_star),
-                     settings=settings, allow_large=True)
+    steps_in = _compression_steps(end_shortening_star)
+    across_steps = int(steps * (1 + reach) / (2 * reach))
+    outward_steps = max(4, int(steps * (reach - 1) / (2 * reach)))
+    ticks = _Progress(progress, steps_in + across_steps + outward_steps)
+    start = compress(design, to=delta_l, steps=steps_in, settings=settings, allow_large=True,
+                     progress=ticks.at(0))
     if start.status is not Status.CONVERGED:  # no start mode: nothing to probe
         result = _unprobed(design, start, settings, end_shortening_star)
         if settings.raise_on_failure:
@@ -441,15 +477,28 @@ def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 12
     y0 = model.midpoint.position(model.q_ref)[1]
     t0 = float(start.mid_deflection[-1])
     q0 = np.append(start.states[-1], y0 + t0)
-    across, crossed = _sweep(problem, model, q0, y0 + t0, y0 - reach * t0,
-                             int(steps * (1 + reach) / (2 * reach)), settings, progress)
-    outward, _ = _sweep(problem, model, q0, y0 + t0, y0 + reach * t0,
-                        max(4, int(steps * (reach - 1) / (2 * reach))), settings, progress)
+    across, crossed = _sweep(problem, model, q0, y0 + t0, y0 - reach * t0, across_steps,
+                             settings, ticks.at(steps_in))
+    outward, _ = _sweep(problem, model, q0, y0 + t0, y0 + reach * t0, outward_steps,
+                        settings, ticks.at(steps_in + across_steps))
     result = _assemble(design, model, problem, start, u0, across, outward, y0, settings,
                        end_shortening_star, crossed)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result
+
+
+class _Progress:
+    """``progress(done, total)`` over the parts of a landscape: each part reports its own
+    steps done (``at(offset)`` makes its callback), the total runs on."""
+
+    def __init__(self, progress, total: int):
+        self.progress, self.total = progress, total
+
+    def at(self, offset: int):
+        if self.progress is None:
+            return None
+        return lambda done, *_: self.progress(offset + done, self.total)
 
 
 class _Interrupted(Exception):
