@@ -145,3 +145,16 @@ def test_a_lock_held_by_another_process_is_respected_and_freed_by_its_death(tmp_
         holder.stdout.close()
     with output_lock(tmp_path):  # the stale lock file is taken over
         pass
+
+
+def test_contacts_name_the_scales_as_the_design_numbers_them():
+    from scaledskin.face.io import contact_columns
+
+    design = scaledskin.load_design(ROOT / "examples" / "paper_experiment.toml")
+    intrados = design.model_copy(update={"imperfection": scaledskin.Imperfection(
+        curvature_star=-1e-4)})
+    columns = contact_columns(scaledskin.compress(intrados, to=2.5, steps=25))
+    pairs = set(zip(columns["face"], columns["scale_a"], columns["scale_b"], strict=True))
+    # six scales on the top face close their five gaps by 2.5 mm (all closed at 1.8 mm):
+    # neighbours 1-2 to 5-6, numbered from the left clamp
+    assert pairs == {("top", k, k + 1) for k in range(1, 6)}

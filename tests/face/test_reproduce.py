@@ -151,3 +151,27 @@ def test_ctrl_c_stops_reproduce_at_once_with_its_workers(tmp_path):
     assert code == 130 and "interrupted" in stderr and "Traceback" not in stderr
     assert workers and not alive
     assert not (tmp_path / "report.md").exists()
+
+
+def test_every_figure_has_its_design_count():
+    from scaledskin.paper.figures import DESIGNS
+
+    assert set(DESIGNS) == set(FIGURES)
+
+
+@pytest.mark.parametrize("name", ["fig2b", "fig4", "fig5"])
+def test_a_figure_reports_each_design_it_computes(name):
+    from scaledskin.paper.figures import DESIGNS, reporting
+
+    ticks = []
+    with reporting(lambda: ticks.append(1)):
+        FIGURES[name]()
+    assert len(ticks) == DESIGNS[name]
+
+
+def test_reproduce_reports_progress_design_by_design(tmp_path):
+    from scaledskin.face.reproduce import reproduce
+
+    calls = []
+    reproduce(tmp_path, ["fig2b", "fig5"], progress=lambda d, t, note: calls.append((d, t)))
+    assert calls == [(1, 2), (2, 2)]  # one design each, no calibration for bare figures

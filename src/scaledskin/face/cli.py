@@ -281,7 +281,6 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
     unknown = sorted(set(only) - set(STUDIES))
     if unknown:
         _fail(f"unknown study {', '.join(unknown)}; choose from {', '.join(STUDIES)}")
-    from ..paper.figures import BARE_FIGURES
     from ..paper.tolerances import resolved
 
     overrides = {}
@@ -295,20 +294,21 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
         resolved(overrides)
     except KeyError as exc:
         _fail(f"--tolerance: {exc.args[0]}")
-    names = list(only) or list(STUDIES)
-    scaled = sum(1 for name in names if name not in BARE_FIGURES)
-    total = len(names) + (0 if rigid_only or not scaled else 1 + scaled)
     from .io import OutputBusy, output_lock
 
     _out_folder(out)
     _raise_on_signals()
     try:
-        with output_lock(out), tqdm(total=total, desc="paper studies", unit="study",
+        with output_lock(out), tqdm(desc="paper designs", unit="design",
                                     disable=quiet) as bar:
+
+            def advance(done: int, total: int, note: str) -> None:
+                bar.total = total
+                bar.set_postfix_str(note, refresh=False)
+                bar.update(done - bar.n)
+
             report = reproduce(out, list(only) or None, calibrated=not rigid_only,
-                               tolerances=overrides or None,
-                               progress=lambda name: (bar.set_postfix_str(name),
-                                                      bar.update(1)))
+                               tolerances=overrides or None, progress=advance)
     except OutputBusy as exc:
         _fail(f"--out {exc}")
     except KeyboardInterrupt:

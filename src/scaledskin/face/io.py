@@ -285,13 +285,33 @@ def save_compression(result: CompressionResult, directory: str | Path,
     return directory
 
 
+def scale_numbers(model) -> dict[tuple[int, int], tuple[str, int]]:
+    """``(body, polygon)`` to ``(face, number)``: each scale's face and its number on that
+    face, 1 at the left clamp (the numbering of the design's scales, left to right)."""
+    on_face: dict[str, list[tuple[float, int, int]]] = {"top": [], "bottom": []}
+    for b, body in enumerate(model.rigid_bodies):
+        for p, poly in enumerate(body.polygons):
+            face = "top" if float(np.mean(poly[:, 1])) > 0.0 else "bottom"
+            on_face[face].append((float(body.s_range[0]), b, p))
+    return {(b, p): (face, k + 1) for face, scales in on_face.items()
+            for k, (_, b, p) in enumerate(sorted(scales))}
+
+
 def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
-    """``contacts.csv``: one row per penetrating vertex per state."""
-    rows = [(k, result.end_shortening[k], c.bodies[0], c.bodies[1], c.record.kind,
-             c.record.into, c.record.delta, c.record.force, *c.record.point)
-            for k, contacts in enumerate(result.contacts) for c in contacts]
-    names = ["step", "delta_L", "body_a", "body_b", "kind", "penetrating", "penetration",
-             "force", "x", "y"]
+    """``contacts.csv``: one row per penetrating vertex per state; ``body_a``, ``body_b``
+    index the model's rigid bodies, ``face``, ``scale_a``, ``scale_b`` name the scales as
+    the design numbers them (1 at the left clamp, on each face)."""
+    numbers = scale_numbers(result.model)
+    rows = []
+    for k, contacts in enumerate(result.contacts):
+        for c in contacts:
+            face, a = numbers.get((c.bodies[0], c.record.poly_a), ("", 0))
+            _, b = numbers.get((c.bodies[1], c.record.poly_b), ("", 0))
+            rows.append((k, result.end_shortening[k], c.bodies[0], c.bodies[1], face, a, b,
+                         c.record.kind, c.record.into, c.record.delta, c.record.force,
+                         *c.record.point))
+    names = ["step", "delta_L", "body_a", "body_b", "face", "scale_a", "scale_b", "kind",
+             "penetrating", "penetration", "force", "x", "y"]
     columns = list(zip(*rows, strict=True)) if rows else [[] for _ in names]
     return {n: np.array(v, dtype=object) for n, v in zip(names, columns, strict=True)}
 

@@ -11,6 +11,7 @@ cross back to the parent, which writes ``report.md`` with both models side by si
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import signal
 from collections.abc import Callable
@@ -20,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..paper.calibration import calibrated_bond
-from ..paper.figures import BARE_FIGURES, CompressionPanel, Figure
+from ..paper.figures import BARE_FIGURES, DESIGNS, CompressionPanel, Figure, reporting
 from ..paper.figures import FIGURES as STUDIES
 from ..paper.findings import Finding
 from ..paper.tolerances import resolved
@@ -86,13 +87,23 @@ def write_compression_panel(panel: CompressionPanel, out: Path) -> list[Path]:
 def run_study(name: str, out: Path, bond: dict | None = None,
               tolerances: dict | None = None) -> list[Finding]:
     """Compute the study ``name`` (with ``bond`` on every scaled design, the findings judged
-    with ``tolerances``) and write its files into ``out``: one worker's job."""
-    return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
+    with ``tolerances``) and write its files into ``out``: one worker's job. Each design
+    computed is reported on the worker's queue (:func:`_worker_start`), if it has one."""
+    queue = _QUEUE.get("queue")
+    if queue is None:
+        return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
+    with reporting(lambda: queue.put(name)):
+        return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
 
 
-def _worker_start(parent: int) -> None:
-    """A worker leaves Ctrl-C to its parent (which stops the run) and exits as soon as the
-    parent is gone, however it ended."""
+#: the worker's end of the progress queue (set by :func:`_worker_start`)
+_QUEUE: dict = {}
+
+
+def _worker_start(parent: int, queue=None) -> None:
+    """A worker leaves Ctrl-C to its parent (which stops the run), exits as soon as the
+    parent is gone, however it ended, and reports each design on ``queue``."""
+    _QUEUE["queue"] = queue
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     watch_parent(parent)
@@ -103,7 +114,7 @@ CALIBRATED = "calibrated_bond"
 
 
 def reproduce(out: str | Path, only: list[str] | None = None,
-              progress: Callable[[str], None] | None = None,
+              progress: Callable[[int, int, str], None] | None = None,
               workers: int = max(1, os.cpu_count() or 1),
               calibrated: bool = True, tolerances: dict | None = None) -> Report:
     """Run the paper's studies (all, or those named in ``only``) into ``out``, with the
@@ -116,8 +127,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     only : list of str, optional
         Names from :data:`STUDIES`; all of them when None or empty.
     progress : callable, optional
-        Called with each study's name as it finishes (``"calibration"`` and
-        ``"<name> (calibrated bond)"`` too).
+        ``progress(done, total, note)`` as each design is computed (:data:`DESIGNS` per
+        figure, the calibration one more), ``note`` naming the study it belongs to.
     workers : int
         Worker processes at most.
     calibrated : bool
@@ -150,19 +161,35 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     # each study is a pure function of its designs: run them side by side, one per core;
     # the worker writes its own files, so its results (models, states) never need pickling
     # each worker watches this process and exits when it dies (SIGKILL included)
+    total = sum(DESIGNS[n] for n in names) + (
+        1 + sum(DESIGNS[n] for n in names if n not in BARE_FIGURES) if calibrated else 0)
+    done = 0
+
+    def report(note: str, count: int = 1) -> None:
+        nonlocal done
+        done += count
+        if progress is not None:
+            progress(done, total, note)
+
+    context = multiprocessing.get_context()
+    queue = context.Queue()
     with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names))),
-                             initializer=_worker_start, initargs=(os.getpid(),)) as pool:
+                             mp_context=context,
+                             initializer=_worker_start, initargs=(os.getpid(), queue)) as pool:
         futures = {pool.submit(run_study, name, out, None, tolerances): (name, False)
                    for name in names}
         if calibrated:
             futures[pool.submit(calibrated_bond)] = ("calibration", None)
         pending = set(futures)
         while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in done:
+            done_now, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+            while not queue.empty():  # the designs the workers finished meanwhile
+                report(queue.get())
+            for future in done_now:
                 name, kind = futures[future]
                 if kind is None:  # the calibration: now the bonded studies can start
                     bond = future.result()
+                    report("calibration")
                     for other in names:
                         if other in BARE_FIGURES:  # no scales: the bond changes nothing
                             continue
@@ -174,8 +201,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
                     bonded[name] = future.result()
                 else:
                     rigid[name] = future.result()
-                if progress is not None:
-                    progress(name if not kind else f"{name} (calibrated bond)")
+        while not queue.empty():
+            report(queue.get())
     for name in names:
         if name in BARE_FIGURES and calibrated:
             bonded[name] = rigid[name]

@@ -9,6 +9,9 @@ does, under the output directory::
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +22,8 @@ from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
 from .tolerances import resolved
 
-__all__ = ["BARE_FIGURES", "FIGURES", "CompressionPanel", "Figure", "LandscapePanel", "Saved"]
+__all__ = ["BARE_FIGURES", "DESIGNS", "FIGURES", "CompressionPanel", "Figure", "LandscapePanel",
+           "Saved", "reporting"]
 
 STEPS = 120  # probe steps per landscape (resolution 0.0045 in delta_T*)
 JAM_STEPS = 60  # for the one-face studies, where several designs jam
@@ -117,9 +121,34 @@ def _figure(findings: list[Finding], saved: tuple[Saved, ...] = (),
 
 
 def _landscapes(name: str, designs: dict, title: str, steps: int = STEPS) -> LandscapePanel:
-    results = {label: landscape(design, 0.1, steps=steps, settings=PROBE_SETTINGS)
+    results = {label: _done(landscape(design, 0.1, steps=steps, settings=PROBE_SETTINGS))
                for label, design in designs.items()}
     return LandscapePanel(name, title, results)
+
+
+#: the designs (studies) each figure computes: one progress report each
+DESIGNS = {"fig2b": 1, "fig4": 3, "fig5": 1, "fig6": 3, "fig7": 6, "fig9": 3, "fig10": 10}
+_ON_DESIGN: ContextVar[Callable[[], None] | None] = ContextVar("scaledskin_on_design",
+                                                               default=None)
+
+
+@contextmanager
+def reporting(on_design: Callable[[], None]) -> Iterator[None]:
+    """Within the block, ``on_design()`` is called as each design of a figure is computed
+    (:data:`DESIGNS` of them per figure): the figures stay pure functions, observed."""
+    token = _ON_DESIGN.set(on_design)
+    try:
+        yield
+    finally:
+        _ON_DESIGN.reset(token)
+
+
+def _done(result):
+    """Report one computed design (:func:`reporting`) and pass its result on."""
+    on_design = _ON_DESIGN.get()
+    if on_design is not None:
+        on_design()
+    return result
 
 
 def _mode(result: LandscapeResult, kind: str, near: float = 0.0):
@@ -151,7 +180,7 @@ def _mm(value: float | None) -> str:
 def fig2b(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 2b: force against end shortening of the bare strip (P1)."""
     design = bare_strip()
-    result = compress(design, to=0.2 * design.membrane.length, steps=100)
+    result = _done(compress(design, to=0.2 * design.membrane.length, steps=100))
     euler, f_cr = design.membrane.euler_load, result.critical_force
     tol = resolved(tolerances)
     ok = f_cr is not None and abs(f_cr / euler - 1) < tol["P1"]
@@ -164,9 +193,9 @@ def fig2b(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
 
 def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figures 4c, 4d: the scaled strip in modes Ie and Ii (P2-P4)."""
-    bare = compress(bare_strip(), to=6.0, steps=120)
-    runs = {mode: compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond), to=6.0,
-                           steps=120)
+    bare = _done(compress(bare_strip(), to=6.0, steps=120))
+    runs = {mode: _done(compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond),
+                                 to=6.0, steps=120))
             for mode, sign in (("Ie", 1.0), ("Ii", -1.0))}
     ratio = runs["Ie"].critical_force / bare.critical_force
     ii, ie = runs["Ii"], runs["Ie"]
