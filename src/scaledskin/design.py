@@ -237,6 +237,10 @@ class Bond(_Frozen):
     ``k_n = E_b w l / h_b`` and ``k_t = G_b w l / h_b`` over each node's tributary length
     ``l``). Defaults model the membrane's own half thickness as the layer: ``E_b = E``,
     ``G_b = E_b / 3`` (incompressible), ``h_b = t_m / 2``.
+
+    The layer's modulus is a free parameter: measure it for your bond. It also biases
+    one-face designs toward mode Ie (on the paper's experiment with ``E_b = 1.03`` MPa a
+    ``curvature_star`` of -5e-4 still ends in Ie, -2e-3 in Ii): check the mode reached.
     """
 
     modulus: PositiveFloat | None = None

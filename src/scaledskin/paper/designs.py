@@ -1,5 +1,5 @@
 """The paper's designs as data (mm, N, MPa). Normalised studies use ``t_m / L_m = 0.028``
-and ``E_ct / E = 3000 / 4.5`` where the paper gives no value (SPEC section 4)."""
+and ``E_ct / E = 3000 / 4.5`` where the paper gives no value (docs/paper_findings.md)."""
 
 from __future__ import annotations
 
