@@ -75,3 +75,16 @@ def test_a_compression_within_the_limits_has_no_warning():
     assert result.warnings == ()
     # the bare strip's axial strain stays near its pre-buckling F_cr / E A = 0.16 / 63
     assert result.membrane_strain.max() < 0.01
+
+
+def test_contact_onsets_are_not_bifurcations():
+    # mode Ii of the paper's experiment: contacts begin at 0.55, 0.9 and 1.8 mm (pairs of
+    # gaps closing); the one loss of stability is the buckling itself, just past F_cr
+    # (0.15 mm at 0.05 mm steps: the straight path's delta_L at F_cr = 1.89 N is
+    # F_cr L / EA ~ 1.89 x 3.5 / 63 = 0.105 mm over the gaps)
+    from scaledskin.paper.designs import paper_experiment
+
+    result = scaledskin.compress(paper_experiment(curvature_star=-1e-4), to=6.0, steps=120)
+    onsets = result.end_shortening[1:][np.diff(result.n_contacts) > 0]
+    assert len(onsets) >= 3
+    assert result.bifurcations == pytest.approx((0.15,))

@@ -221,7 +221,11 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                 continue
             stable = _is_stable(result)  # reported even when not acted upon
             contacts = _contact_count(result.evaluation)
-            same_contacts = contacts == points[-1].contacts
+            # the predictor came from the last two states: where a contact began or ended
+            # between them, or at this step, an indefinite start is the onset's, not a
+            # bifurcation's
+            same_contacts = contacts == points[-1].contacts and (
+                len(points) < 2 or points[-2].contacts == contacts)
             if result.started_unstable and stable and settings.stability_check and same_contacts:
                 # the descent already left the lost branch (a contact onset, which also
                 # makes the predicted tangent indefinite, is not a bifurcation)
