@@ -126,6 +126,12 @@ def _landscapes(name: str, designs: dict, title: str, steps: int = STEPS) -> Lan
     return LandscapePanel(name, title, results)
 
 
+#: the one-face landscapes (figures 6, 7) drawn as the paper draws them, mode Ie on the left
+#: (delta_T* < 0) and the intrados on the right ("right side on the graph"): the scales on
+#: the bottom face, the imperfection bowing the strip down, toward Ie. The mirror image of
+#: scales on top bowed up: the same numbers, delta_T* of the opposite sign
+PAPER_SIDE = {"face": "bottom", "curvature_star": -1e-4}
+
 #: the designs (studies) each figure computes: one progress report each
 DESIGNS = {"fig2b": 1, "fig4": 3, "fig5": 1, "fig6": 3, "fig7": 6, "fig9": 3, "fig10": 10}
 _ON_DESIGN: ContextVar[Callable[[], None] | None] = ContextVar("scaledskin_on_design",
@@ -250,13 +256,13 @@ def fig5(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
 
 def fig6(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
-    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, bond=bond)
+    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, **PAPER_SIDE, bond=bond)
                for n in (3, 5, 6)}
     panel = _landscapes("fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
     results = panel.results
     parts, ok = [], True
     for label, r in results.items():
-        ie, ii, two = _mode(r, "Ie", 0.2), _mode(r, "Ii", -0.2), _mode(r, "II")
+        ie, ii, two = _mode(r, "Ie", -0.2), _mode(r, "Ii", 0.2), _mode(r, "II")
         touches = int(r.n_contacts.max())
         parts.append(f"{label}: contacts {touches}, " + (
             "jammed" if r.jammed else
@@ -275,10 +281,12 @@ def fig6(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
 def fig7(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
     t/L_m = 0.05, N_s varied (P8)."""
-    a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05, bond=bond)
+    a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05, **PAPER_SIDE,
+                                                   bond=bond)
                               for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
                     JAM_STEPS)
-    b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01, bond=bond)
+    b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01, **PAPER_SIDE,
+                                                   bond=bond)
                               for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05", JAM_STEPS)
     jammed = [label for label, r in b.results.items() if r.jammed]
     return _figure([Finding("P8", "one face, d* = 0.01, many short scales", "the stiffest "
