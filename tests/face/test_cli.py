@@ -402,3 +402,9 @@ def test_sigterm_ends_a_compression_as_interrupted_with_its_files(tmp_path):
     assert summary["status"] == "interrupted"
     assert summary["converged_states"] >= 1
     assert (out / "compression.csv").is_file()
+
+
+def test_python_dash_m_scaledskin_is_the_command():
+    run_ = subprocess.run([sys.executable, "-m", "scaledskin", "--version"],
+                          capture_output=True, text=True, timeout=120)
+    assert run_.returncode == 0 and run_.stdout.startswith("scaledskin, version ")

@@ -88,7 +88,8 @@ def _draw_compression(fig, result: CompressionResult) -> None:
     _compression_axes(ax, result)
     euler = result.design.membrane.euler_load
     ax.axhline(euler, color="0.5", ls=":", lw=1, label=r"bare Euler load $4\pi^2EI/L_m^2$")
-    ax.set_title(f"compression ({result.status})")
+    ax.set_title(f"compression ({result.status}" + (f", mode {result.mode})" if result.mode
+                                                    else ")"))
     ax.legend(loc="best", fontsize=8)
 
 

@@ -54,7 +54,8 @@ def write_report(out: Path, report: Report) -> Path:
         "# scaledskin: the paper reproduced",
         "",
         f"Software: scaledskin {__version__}. Paper: Shafiei, Pro & Barthelat, "
-        "*Bioinspired buckling of scaled skins*. The findings as docs/paper_findings.md lists them.",
+        "*Bioinspired buckling of scaled skins*. The findings as docs/paper_findings.md "
+        "lists them.",
         "",
         f"- **rigid bond** (the paper's model: the membrane under each scale is rigid): "
         f"{rigid}/{n} findings agreed",

@@ -1,6 +1,6 @@
 """One function per figure of the paper: run its studies and return a :class:`Figure`,
-the findings (P1-P11, docs/paper_findings.md) with the tool's own numbers, the results to write and the
-landscape panels to draw. Nothing here writes a file; :mod:`scaledskin.face.reproduce`
+the findings (P1-P11, docs/paper_findings.md) with the tool's own numbers, the results to
+write and the landscape panels to draw. Nothing here writes a file; :mod:`scaledskin.face.reproduce`
 does, under the output directory::
 
     {saved.folder}/         each result's files (scaledskin.save)
