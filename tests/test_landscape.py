@@ -113,7 +113,12 @@ def test_the_c_to_s_bifurcation_is_located(result, exact):
     assert point > 0
     assert len(result.bifurcations) >= 1
     nearest = min(result.bifurcations, key=lambda b: abs(abs(b) - point))
-    assert abs(abs(nearest) - point) < 0.01
+    # the path records the first probe state past the bifurcation: one probe step, 2.4 x
+    # 0.1926 over the sweep's 102 steps = 0.0045, while mode I lies only 0.0077 beyond it,
+    # so a looser bound could not tell the bifurcation from the mode
+    step = 2.4 * abs(result.modes[0].delta_T_star) / 102
+    assert abs(abs(nearest) - point) <= step
+    assert abs(abs(nearest) - point) < abs(abs(nearest) - abs(result.modes[0].delta_T_star))
 
 
 # --------------------------------------------------------------------------- the branches

@@ -53,26 +53,55 @@ def test_both_modes_compress_to_6_mm_with_every_step_converged(extrados, intrado
 
 
 def test_p2_critical_force_ratio(bare, extrados, intrados, bonded):
-    """Paper: about 3. Rigid bonded segments leave 3.5 mm of the 50 mm strip to bend:
-    the model gives about 11.7 (docs/validation.md); the compliant bond about 4.4."""
+    """Paper: about 3. Rigid bonded segments leave 3.5 mm of the 50 mm strip to bend; the
+    reference is the linear buckling load of that column, from an independent frame model
+    (``tests/buckling_reference.py``: seven 0.5 mm gaps of the membrane between six rigid
+    7.75 mm segments), which the knee of the nonlinear curve meets as closely as the bare
+    strip's knee meets Euler's load (0.4 %)."""
+    from buckling_reference import critical_force
+
+    m = paper_experiment().membrane
+    ei, ea = m.bending_stiffness, m.axial_stiffness
+    column = [(0.5, False)] + [(7.75, True), (0.5, False)] * 6
+    reference = critical_force(column, ei, ea, 0.05) / critical_force([(50.0, False)], ei, ea,
+                                                                       0.5)
     ratio_e = extrados.critical_force / bare.critical_force
     ratio_i = intrados.critical_force / bare.critical_force
-    print(f"P2 F_cr scaled / bare: paper ~3, rigid bond {ratio_e:.2f} (Ie) {ratio_i:.2f} (Ii), "
-          f"compliant bond {bonded.critical_force / bare.critical_force:.2f}")
+    print(f"P2 F_cr scaled / bare: paper ~3, linear buckling of the rigid-segment column "
+          f"{reference:.2f}, rigid bond {ratio_e:.2f} (Ie) {ratio_i:.2f} (Ii), compliant bond "
+          f"{bonded.critical_force / bare.critical_force:.2f}")
+    assert critical_force([(50.0, False)], ei, ea, 0.5) == pytest.approx(
+        m.euler_load, rel=1e-4)  # the reference itself: Euler's clamped load
     assert ratio_e == pytest.approx(ratio_i, rel=1e-3)  # identical until the scales touch
-    assert ratio_e == pytest.approx(11.6, rel=0.03)
-    assert bonded.critical_force / bare.critical_force == pytest.approx(4.4, rel=0.05)
-    assert 1.0 < bonded.critical_force / bare.critical_force < ratio_e
+    assert ratio_e == pytest.approx(reference, rel=0.01)
+    # the compliant layer lets the membrane under the scales bend: between bare and rigid
+    assert 1.0 < bonded.critical_force / bare.critical_force < 0.6 * ratio_e
 
 
 def test_p3_contact_onsets_in_mode_ii(intrados):
     """Paper (experiment; DEM agrees): first contact at 1.2 mm, all gaps closed at 4.2 mm.
-    The rigid-segment model closes its gaps earlier: 0.55 and 1.8 mm (see docs)."""
-    first, closed = intrados.first_contact_delta_L, intrados.all_closed_delta_L
-    print(f"P3 mode Ii onsets: paper 1.2 / 4.2 mm, model {first} / {closed} mm")
-    assert first == pytest.approx(0.55, abs=0.051)
-    assert closed == pytest.approx(1.8, abs=0.11)
-    assert first < closed
+    The rigid-segment model closes its gaps earlier (0.55 and 1.8 mm, docs/validation.md);
+    the reference is geometry: two scales t = 2.5 mm tall on a membrane of half thickness
+    0.7 mm, d = 0.5 mm apart, touch when the gap has turned them by
+    ``phi = d (1 - eps) / (t + t_m / 2)`` (the gap shortened by its strain ``eps = F / EA``)."""
+    fine = scaledskin.compress(paper_experiment(curvature_star=-1e-4), to=1.0, steps=200)
+    first = int(np.flatnonzero(fine.n_contacts > 0)[0])
+    bodies = sorted(fine.model.rigid_bodies, key=lambda b: b.s_range[0])
+
+    def turn(q):  # the largest rotation across a gap between two scales
+        return np.abs(np.diff([q[b.dofs[2]] for b in bodies])).max()
+
+    m = fine.design.membrane
+    onset = 0.5 * (1 - fine.force[first] / m.axial_stiffness) / (2.5 + m.thickness / 2)
+    print(f"P3 mode Ii onsets: paper 1.2 / 4.2 mm, model {intrados.first_contact_delta_L} / "
+          f"{intrados.all_closed_delta_L} mm; touching rotation {turn(fine.states[first]):.5f}"
+          f" rad against the geometry's {onset:.5f}")
+    assert turn(fine.states[first]) == pytest.approx(onset, rel=2e-3)
+    assert turn(fine.states[first - 1]) < turn(fine.states[first])
+    first_coarse, closed = intrados.first_contact_delta_L, intrados.all_closed_delta_L
+    # the 120-step run touches at the first of its states past the fine run's onset
+    assert fine.end_shortening[first] <= first_coarse < fine.end_shortening[first] + 0.05
+    assert first_coarse < closed
     # contact stiffens: the force at 6 mm is many times the extrados one
     assert intrados.force[-1] > 10 * intrados.critical_force
 

@@ -25,8 +25,14 @@ def test_reproduce_one_figure_writes_its_data_and_the_report(tmp_path):
     assert "findings agree" in result.output
     assert "calibrated" not in result.output  # a bare figure needs no calibration
     report = (tmp_path / "report.md").read_text()
-    assert "| P5 |" in report and "| P6 |" in report
-    assert "agreed" in report
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[1:-1]]
+            for line in report.splitlines() if line.startswith("| P")}
+    assert set(rows) == {"P5", "P6"}
+    # the bare strip's landscape is the exact elastica's (tests/test_landscape.py checks the
+    # modes and the bifurcation against it): both findings must read agreed, with no reason
+    assert rows["P5"][4] == rows["P6"][4] == "agreed"
+    # the elastica's mode I at -0.1926 and C-to-S bifurcation at -0.1849 (tests/test_landscape)
+    assert "-0.193; -0.184" in rows["P5"][3]
     assert (tmp_path / "fig5.png").stat().st_size > 1000
     assert (tmp_path / "fig5" / "bare" / "modes.json").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig5", "fig5.png", "report.md"]

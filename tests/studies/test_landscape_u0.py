@@ -1,7 +1,6 @@
 """``U0``, the landscape's energy unit: the bare membrane's mode I energy, computed once per
 membrane (:func:`scaledskin.studies.landscape.bare_mode_energy`)."""
 
-import numpy as np
 import pytest
 
 import scaledskin
@@ -65,9 +64,17 @@ def test_u0_of_a_bare_landscape_is_its_own_compression(paper_strip):
     bare = scaledskin.compress(paper_strip, to=STAR * paper_strip.membrane.length,
                                steps=_compression_steps(STAR), settings=PROBE_SETTINGS)
     assert result.U0 == pytest.approx(float(bare.energy[-1]), rel=1e-12)
-    # U* = U / U0 is 1 at the start mode I, a state of the sweep (the bare strip is its own
-    # bare design; the probe there carries no load, so re-solving it moves U by round-off)
-    assert np.abs(result.U_star - 1.0).min() < 1e-6
+    # U0 against an independent number: the exact extensible elastica's mode I energy at
+    # delta_L* = 0.1 (scaledskin.validation.elastica, shooting with solve_ivp), which the
+    # 40-element mesh meets to its discretisation error (2e-3 at this shortening,
+    # docs/validation.md)
+    from scaledskin.validation import elastica
+
+    m = paper_strip.membrane
+    exact = elastica.clamped_compression(m.modulus, m.width * m.thickness,
+                                         m.width * m.thickness**3 / 12, m.length,
+                                         STAR * m.length)
+    assert result.U0 == pytest.approx(exact.energy, rel=3e-3)
 
 
 def test_a_landscape_whose_start_compression_fails_reports_it(paper_strip):

@@ -21,6 +21,14 @@ from ..studies.landscape import PROBE_SETTINGS, LandscapeResult, landscape
 from .designs import bare_strip, normalised, paper_experiment
 from .findings import Finding
 from .tolerances import resolved
+from .verdicts import (
+    p6_bare_landscape,
+    p7_one_face,
+    p8_jams_around_ie,
+    p9_stable_mode_ii,
+    p10_thickness,
+    p11_tuning,
+)
 
 __all__ = ["BARE_FIGURES", "DESIGNS", "FIGURES", "CompressionPanel", "Figure", "LandscapePanel",
            "Saved", "reporting"]
@@ -179,6 +187,14 @@ def _ii_verdict(result: LandscapeResult) -> str:
     return f"stable (barrier {result.mode_ii_barrier:.2f} U0)" if verdict == "stable" else verdict
 
 
+def _probe_outcome(label: str, r: LandscapeResult) -> str:
+    """Where a one-face design's probe ended, and its mode Ie's energy (its stiffness)."""
+    ie = _mode(r, "Ie")
+    state = (f"jammed at delta_T* {r.jam['delta_T_star']:+.3f}" if r.jammed and r.jam else
+             f"II {r.mode_ii_verdict}" if r.reached_mirror else f"stopped ({r.status})")
+    return f"{label}: {state}" + (f", U*(Ie) {ie.U_star:.3g}" if ie else "")
+
+
 def _mm(value: float | None) -> str:
     return "none" if value is None else f"{value:.3g}"
 
@@ -239,18 +255,16 @@ def fig5(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     panel = _landscapes("fig5", {"bare": bare_strip()}, "bare membrane")
     result = panel.results["bare"]
     mode_i = [m for m in result.modes if m.kind == "I"]
-    mode_ii = _mode(result, "II")
     t_i = max(abs(m.delta_T_star) for m in mode_i) if mode_i else float("nan")
     bif = min((abs(b) for b in result.bifurcations), default=float("nan"))
     tol = resolved(tolerances)
-    p6 = (len(mode_i) == 2 and all(m.stable for m in mode_i) and mode_ii is not None
-          and not mode_ii.stable and abs(mode_ii.delta_T_star) < tol["P6"])
+    p6 = p6_bare_landscape(result, tol)
     return _figure([
         Finding("P5", "bare: mode I delta_T*; C-to-S bifurcation", "-0.19; -0.18",
                 f"{-t_i:.3f}; {-bif:.3f}",
                 abs(t_i - 0.19) < tol["P5"] and abs(bif - 0.18) < tol["P5"]),
         Finding("P6", "bare landscape", "two stable mirrored I, unstable II at 0",
-                _describe(result), p6),
+                _describe(result), p6.agreed, p6.why),
     ], panels=(panel,))
 
 
@@ -260,22 +274,21 @@ def fig6(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                for n in (3, 5, 6)}
     panel = _landscapes("fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
     results = panel.results
-    parts, ok = [], True
+    parts = []
     for label, r in results.items():
         ie, ii, two = _mode(r, "Ie", -0.2), _mode(r, "Ii", 0.2), _mode(r, "II")
         touches = int(r.n_contacts.max())
         parts.append(f"{label}: contacts {touches}, " + (
             "jammed" if r.jammed else
             f"II {'stable' if two and two.stable else 'unstable'} at "
-            f"{two.delta_T_star:+.3f}" if two else "no II")
-            + (f", U*(Ie) {ie.U_star:.2f} vs U*(Ii) {ii.U_star:.2f}" if ie and ii else ""))
-        if label == "N_s=3":
-            ok &= touches == 0
+            f"{two.delta_T_star:+.4f}" if two else "no II")
+            + (f", U*(Ie) {ie.U_star:.4f} vs U*(Ii) {ii.U_star:.4f}" if ie and ii else ""))
+    verdict = p7_one_face({int(label.split("=")[1]): r for label, r in results.items()},
+                          resolved(tolerances))
     return _figure([Finding("P7", "one face, N_s = 3, 5, 6", "3: no contact; 5, 6: intrados "
-                            "energy rises, II shifts toward it, unstable, Ie lower than Ii",
-                            "; ".join(parts), ok and not any(r.jammed for r in results.values()),
-                            "where the probe jams, the rigid segments make the intrados side "
-                            "far stiffer than the paper's (see P2)")], panels=(panel,))
+                            "energy rises, II shifts toward it, unstable, Ie lower and more "
+                            "stable than Ii", "; ".join(parts), verdict.agreed,
+                            verdict.why)], panels=(panel,))
 
 
 def fig7(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
@@ -288,11 +301,12 @@ def fig7(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01, **PAPER_SIDE,
                                                    bond=bond)
                               for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05", JAM_STEPS)
-    jammed = [label for label, r in b.results.items() if r.jammed]
+    shown = "; ".join(_probe_outcome(label, r) for label, r in b.results.items())
+    verdict = p8_jams_around_ie({int(label.split("=")[1]): r for label, r in b.results.items()},
+                                resolved(tolerances))
     return _figure([Finding("P8", "one face, d* = 0.01, many short scales", "the stiffest "
-                            "design jams around Ie", f"jammed: {', '.join(jammed) or 'none'}",
-                            "N_s=9" in jammed, "" if len(jammed) == 1 else "the rigid-segment "
-                            "model jams the less stiff designs too (see P2)")], panels=(a, b))
+                            "design jams around Ie", shown, verdict.agreed, verdict.why)],
+                   panels=(a, b))
 
 
 def fig9(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
@@ -302,16 +316,10 @@ def fig9(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     b = _landscapes("fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both",
                                                  bond=bond)}, "both faces")
     r = b.results["both"]
-    two = _mode(r, "II")
-    ones = [m for m in r.modes if m.kind == "I"
-            and abs(m.delta_T_star) > resolved(tolerances)["P9"]]
-    ok = bool(two and two.stable and two.stable_from_slope and ones
-              and all(m.stable for m in ones))
+    verdict = p9_stable_mode_ii(r, resolved(tolerances))
     return _figure([Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3",
-                            "stable II, both I stable", _describe(r), ok,
-                            "" if ok else "see the landscape: the verdicts come from the free "
-                            "tangent at the probe state nearest each zero of F_T*")],
-                   panels=(a, b))
+                            "symmetric, stable II, both I stable", _describe(r),
+                            verdict.agreed, verdict.why)], panels=(a, b))
 
 
 def fig10(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
@@ -332,18 +340,16 @@ def fig10(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     def show(results):
         return ", ".join(f"{k}: {_ii_verdict(r)}" for k, r in results.items())
 
-    stab = {k: _ii_stability(r) for k, r in a.items()}
-    rising = (stab["t*=0.04"] or -1) > 0 and (stab["t*=0.06"] or -1) >= (stab["t*=0.04"] or -1)
-    lost = (stab["t*=0.09"] or -1) < 0
-    vary_b = len({(s or -1) > 0 for s in map(_ii_stability, b.values())}) > 1
-    vary_c = len({(s or -1) > 0 for s in map(_ii_stability, c.values())}) > 1
+    thickness = p10_thickness({float(k.split("=")[1]): r for k, r in a.items()})
+    tuning = p11_tuning(b, c, resolved(tolerances))
     return _figure([
         Finding("P10", "both faces, t* rising: II barrier", "rises to t* = 0.06, lost at 0.09",
-                show(a), rising and lost, "" if rising and lost else
-                "thicker two-faced scales lock the probe before it reaches II: with rigid "
-                "bonded segments the closing gaps jam far earlier than in the paper (see P2)"),
+                show(a), thickness.agreed, thickness.why + (
+                    "" if thickness.agreed else ": with rigid bonded segments the closing "
+                    "gaps of thick two-faced scales lock the probe far earlier than in the "
+                    "paper (see P2)")),
         Finding("P11", "both faces, gap and count tune II", "II stability tuned by d and N_s",
-                f"d: {show(b)}; N_s: {show(c)}", vary_b or vary_c),
+                f"d: {show(b)}; N_s: {show(c)}", tuning.agreed, tuning.why),
     ], panels=panels)
 
 

@@ -32,8 +32,17 @@ TOLERANCES: dict[str, Tolerance] = {
     "P5": Tolerance(0.01, "absolute, on delta_T* of mode I and of the C-to-S bifurcation "
                           "against the paper's 0.19 and 0.18"),
     "P6": Tolerance(1e-3, "|delta_T*| of the bare strip's mode II that is 'at 0'"),
-    "P9": Tolerance(0.12, "|delta_T*| beyond which a mode I is one of the two outer modes of "
-                          "fig. 9b"),
+    "P7_energy": Tolerance(0.01, "U0: how much higher Ii must lie than Ie for the energy to "
+                                 "'rise on the intrados side' (fig. 6)"),
+    "P7_shift": Tolerance(0.005, "delta_T*: how far mode II must sit toward the intrados to be "
+                                 "'shifted' (fig. 6)"),
+    "P8_near": Tolerance(0.02, "|delta_T*| beyond which a jam on Ie's side of the centre is "
+                               "'around Ie', short of mode II (fig. 7b)"),
+    "P9_centre": Tolerance(0.01, "|delta_T*| of fig. 9b's mode II that is at the centre"),
+    "P9_symmetry": Tolerance(0.01, "delta_T* and U0: how far the two mode I of fig. 9b may "
+                                   "differ from mirror images"),
+    "P11": Tolerance(0.1, "U0: the least change of mode II's barrier across a series of fig. "
+                          "10b or 10c that 'tunes' it (stable against unstable is more than 1)"),
 }
 
 
