@@ -378,6 +378,7 @@ def assert_action_reaction(q, grad, hess, contacts):
         for body, sign in ((0 if c.into == "ab" else 1, 1.0), (1 if c.into == "ab" else 0, -1.0)):
             f = sign * on_vertex_body
             generalized[3 * body : 3 * body + 3] += [*f, moment(c.point - q[3 * body :][:2], f)]
+            generalized[3 * body + 2] -= sign * c.couple  # the facing weight's moment
     np.testing.assert_allclose(-grad, generalized, rtol=1e-10, atol=1e-12 * scale)
 
 
@@ -480,3 +481,52 @@ def test_a_crossing_without_penetrating_vertices_is_pushed_apart():
     assert moved < energy
     # and the derivatives are exact for this topology
     fd_check(q, [bar], [bar], [3.0], [3.0], np.full(6, 1e-6))
+
+
+# --------------------------------------------------------------------------- the edge switch
+
+def _turned_corner(degrees):
+    """Scale b (7.75 x 2.5) turned by ``degrees`` about its bottom-left corner, which sits
+    0.03 inside scale a's right side and 0.05 below its top (the audit's misaligned pair):
+    the nearest edge of a is its side, and as b turns past ~55 degrees that side stops
+    facing b's corner and the top edge takes over."""
+    length, thickness = 7.75, 2.5
+    poly = rect(length, thickness, (length / 2, thickness / 2))
+    corner_at = np.array([length / 2 - 0.03, thickness / 2 - 0.05])
+    phi = np.radians(degrees)
+    turn = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+    centre = corner_at - turn @ np.array([-length / 2, -thickness / 2])
+    return np.r_[0.0, 0.0, 0.0, centre, phi], [poly], [poly], [length], [length]
+
+
+def _corner_record(contacts):
+    return next(c for c in contacts if c.into == "ba" and c.vertex == 0)
+
+
+def test_the_penetration_is_continuous_across_the_edge_switch():
+    # before: delta jumped from 0.03 (the side) to 0.05 (the top) at 55.2 degrees, and the
+    # energy with it (275.5 at 55 against 1253 at 55.5 for one pair, in the audit)
+    angles = np.linspace(50.0, 60.0, 401)
+    records = [_corner_record(pair(*_turned_corner(a))[3]) for a in angles]
+    edges = [r.edge for r in records]
+    assert edges[0] != edges[-1]  # the penetrated edge does switch in the sweep
+    delta = np.array([r.delta for r in records])
+    assert delta[0] == pytest.approx(0.03, rel=1e-9) and delta[-1] == pytest.approx(0.05, rel=1e-9)
+    # continuous: ten times finer samples give ten times smaller steps (a jump would stay)
+    finer = np.linspace(50.0, 60.0, 4001)
+    fine_delta = np.array([_corner_record(pair(*_turned_corner(a))[3]).delta for a in finer])
+    assert np.abs(np.diff(fine_delta)).max() < 0.15 * np.abs(np.diff(delta)).max()
+    energy = np.array([pair(*_turned_corner(a))[0] for a in angles])
+    fine_energy = np.array([pair(*_turned_corner(a))[0] for a in finer])
+    assert np.abs(np.diff(fine_energy)).max() < 0.15 * np.abs(np.diff(energy)).max()
+
+
+@pytest.mark.parametrize("degrees", [54.0, 55.1, 55.3, 55.5, 55.8, 57.0])
+def test_gradient_and_hessian_match_finite_differences_across_the_switch(degrees):
+    """On both sides of the switch and inside the blend (55.2 to ~56 degrees, where the
+    side's weight W > 1 carries the rotations' terms), the exact derivatives hold."""
+    q, *geometry = _turned_corner(degrees)
+    record = _corner_record(pair(q, *geometry)[3])
+    assert (record.couple != 0.0) == (55.2 < degrees < 56.0)  # the blend's own moment
+    h = np.array([1e-7, 1e-7, 1e-8, 1e-7, 1e-7, 1e-8])
+    fd_check(q, *geometry, h)

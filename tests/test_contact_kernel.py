@@ -80,6 +80,7 @@ def assert_matches_reference(model, q):
             s.into, s.vertex, s.edge, s.kind, s.poly_a, s.poly_b)
         assert r.delta == pytest.approx(s.delta, rel=RTOL)
         assert r.force == pytest.approx(s.force, rel=RTOL)
+        assert r.couple == pytest.approx(s.couple, rel=RTOL, abs=RTOL * abs(s.force))
         np.testing.assert_allclose(r.point, s.point, rtol=RTOL, atol=RTOL * 50.0)
         np.testing.assert_allclose(r.normal, s.normal, rtol=RTOL, atol=RTOL)
     # candidate pairs without penetration carry no terms (reference: they add nothing)
@@ -209,7 +210,7 @@ def test_no_contact_and_empty_pairs(top):
     energy, dofs, grad, hess, records = cs.energy_gradient_hessian(q)
     assert energy == 0.0 and cs.energy(q) == 0.0 and records.n_records == 0
     assert dofs.shape == (0, 6) and grad.shape == (0, 6) and hess.shape == (0, 6, 6)
-    assert records.ints.shape == (0, 9) and records.floats.shape == (0, 6)
+    assert records.ints.shape == (0, 9) and records.floats.shape == (0, len(ck.FLOAT_COLUMNS))
 
 
 def test_non_positive_regularization_is_refused(top):
@@ -362,3 +363,25 @@ def test_a_crossing_bar_through_a_scale_matches_the_reference(top):
     _, _, contacts = assert_matches_reference(model, q)
     assert [c.record.kind for c in contacts] == ["crossing"]
     assert contacts[0].record.delta > 0.0
+
+
+@pytest.mark.parametrize("degrees", [54.0, 55.5, 57.0])
+def test_a_turned_corner_across_the_edge_switch_matches_the_reference(top, degrees):
+    """Body 1's scale turned by 54 to 57 degrees about its corner, which sits inside body
+    0's scale 0.03 from its side and 0.05 from its top: the side stops facing the corner
+    at 55.2 degrees and the top takes over through the facing weight's blend (W > 1 and a
+    couple at 55.5)."""
+    b0, b1 = top.rigid_bodies[0], top.rigid_bodies[1]
+    world = top.q_ref[b0.dofs[:2]] + b0.polygons[0]  # body 0's scale, unturned
+    corner_at = np.array([world[:, 0].max() - 0.03, world[:, 1].max() - 0.05])
+    phi = np.radians(degrees)
+    turn = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+    plate = np.array([[0.0, 0.0], [7.75, 0.0], [7.75, 2.5], [0.0, 2.5]]) @ turn.T
+    plate = plate + (corner_at - top.q_ref[b1.dofs[:2]])
+    bodies = tuple(dataclasses.replace(b, polygons=(plate,), scale_lengths=(7.75,))
+                   if b is b1 else b for b in top.bodies)
+    model = dataclasses.replace(top, bodies=bodies)
+    _, _, contacts = assert_matches_reference(model, model.q_ref.copy())
+    corner = [c.record for c in contacts if c.bodies == (0, 1) and c.record.into == "ba"
+              and c.record.vertex == 0]
+    assert len(corner) == 1 and (corner[0].couple != 0.0) == (degrees == 55.5)

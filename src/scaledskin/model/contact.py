@@ -12,12 +12,15 @@ vertices (a zero-length edge has no normal). The current vertex is
 Detection (SPEC section 2; paper: "Sutherland-Hodgman polygon clipping")
     Broad phase: axis-aligned bounding boxes (:func:`bounding_boxes_overlap`). Narrow phase:
     a vertex of one polygon *strictly* inside the other is a *penetrating vertex*. Its
-    *penetrated edge* is the edge of the other polygon whose supporting line is nearest
-    (smallest inward distance; ties go to the lowest edge index), and the penetration
-    ``delta_p`` is that distance. For an interior point of a convex polygon the nearest
-    supporting line is also the nearest boundary point, so the foot of the perpendicular
-    lies on the edge itself: the line of action is "perpendicular to the edge and through
-    the tip", as in the paper's figure 3(b). One penetrating vertex in a polygon pair is a
+    *penetrated edge* is the edge of the other polygon that minimises the weighted distance
+    ``W(x) d`` (:func:`_penetrations`): among the edges that face the vertex (``W = 1``) the
+    one whose supporting line is nearest (ties go to the lowest edge index), an edge that
+    does not face it only where it is far nearer still; the penetration ``delta_p`` is that
+    weighted distance, continuous in every configuration (tested across the switch). For
+    an interior point of a convex polygon the nearest supporting line is also the nearest
+    boundary point, so the foot of the perpendicular lies on the edge itself: the line of
+    action is "perpendicular to the edge and through the tip", as in the paper's
+    figure 3(b). One penetrating vertex in a polygon pair is a
     ``"sharp"`` contact, two (a four-sided overlap) a ``"flat"`` contact, treated as two
     sharp ones; three or more is reported as ``"deep"`` (the scales have passed through
     each other, still treated vertex by vertex). Two scales can also overlap edge through
@@ -46,13 +49,21 @@ Choosing the regularisation (default :data:`REGULARIZATION` = 1e-2)
     the penetrations of 1e-13 mm are at the round-off of the coordinates).
 
 Caveats
-    The energy depends on the penetration only, and ``delta_p`` (a minimum over edges) is
-    continuous when the nearest edge changes, but the force then jumps in direction (from
-    one edge normal to the next): the gradient is discontinuous on the medial axis of the
-    penetrated polygon. This matters only for corner-on-corner contacts, or once a vertex
-    has gone deeper than its distance to another edge (then, too, a vertex past the middle
-    of a scale is pushed out through the far side). The Hessian is exact for a fixed
-    topology; it is not necessarily positive semi-definite (the ``F hess(delta)`` term).
+    The energy depends on the penetration only, and ``delta_p`` (a minimum over edges of
+    continuous weighted distances) is continuous when the penetrated edge changes, but the
+    force then jumps in direction (from one edge normal to the next): the gradient is
+    discontinuous where two edges' weighted distances are equal. Before the facing weight
+    a cut-off chose among the facing edges, and the energy jumped where an edge left the
+    band (two scales turned 55 degrees apart: 275.5 against 1253, issue 12). Inside the
+    blend (an edge just outside the band, ``W > 1``) the penetration depends on the two
+    bodies' relative rotation too, which adds a couple (``ContactRecord.couple``); no
+    contact of the paper's designs comes near it (their report is unchanged). The kinks
+    matter only for corner-on-corner contacts, or once a vertex has gone deeper than its
+    distance to another edge (then, too, a vertex past the middle of a scale is pushed out
+    through the far side). A "crossing" record (no vertex inside) gives way to vertex
+    records when a vertex enters; that hand-over is not made continuous. The Hessian is
+    exact for a fixed topology; it is not necessarily positive semi-definite (the
+    ``F hess(delta)`` term).
 
 Pair energy
     :func:`pair_energy_gradient_hessian` sums the law over every penetrating vertex, both
@@ -96,9 +107,13 @@ class ContactRecord(NamedTuple):
     normal : (2,) array unit normal of the penetrated edge, pointing into the penetrated polygon
     poly_a, poly_b : int  indices of the two polygons in their bodies' lists
     force : float       contact force magnitude ``F_ct``, force (nan from :func:`find_contacts`)
+    couple : float      the moment of the facing weight (:func:`facing_weight`), force
+                        length: 0 for an edge that faces the vertex (every contact of a
+                        real design), else ``F d W'(x) dx / d theta``
 
-    The body owning the vertex receives ``-force * normal`` at ``point`` (pushed out), the
-    body owning the edge ``+force * normal`` on the same line of action.
+    The body owning the vertex receives ``-force * normal`` at ``point`` (pushed out) and the
+    moment ``-couple``, the body owning the edge ``+force * normal`` on the same line of
+    action and ``+couple``.
     """
 
     into: str
@@ -111,6 +126,7 @@ class ContactRecord(NamedTuple):
     poly_a: int = 0
     poly_b: int = 0
     force: float = float("nan")
+    couple: float = 0.0
 
 
 class BodyContact(NamedTuple):
@@ -238,34 +254,66 @@ def _inward_normals(poly: np.ndarray) -> np.ndarray:
 
 #: edges whose facing score is within this of the best one count as facing the vertex
 FACING_TOLERANCE = 0.25
+#: how fast the distance to an edge that does not face the vertex is weighted up beyond
+#: the facing band (:func:`facing_weight`)
+FACING_PENALTY = 100.0
+
+
+def facing_weight(x):
+    """The weight ``W(x)`` on a vertex's distance to an edge, ``x`` the edge's facing score
+    above the best one in units of :data:`FACING_TOLERANCE`: 1 within the facing band
+    (``x <= 1``), ``1 + FACING_PENALTY (x - 1)^2`` beyond; with ``dW/dx`` and
+    ``d2W/dx2``. Arrays or floats."""
+    over = np.maximum(np.asarray(x, dtype=float) - 1.0, 0.0)
+    return (1.0 + FACING_PENALTY * over**2, 2.0 * FACING_PENALTY * over,
+            np.where(over > 0.0, 2.0 * FACING_PENALTY, 0.0))
 
 
 def _penetrations(verts: np.ndarray, poly: np.ndarray):
     """Vertices of polygon ``verts`` strictly inside convex ``poly``, with penetrated edges.
 
-    The penetrated edge is the nearest among the edges of ``poly`` that *face* the vertex:
-    whose normal is (within :data:`FACING_TOLERANCE`) the most anti-parallel to the normals
-    of the two edges of ``verts`` meeting at the vertex. Nearest alone picks the wrong edge
-    when two corners meet (the paper's flat contact of two closing scales: each top corner
-    is nearer the other's top edge than its side, yet the sides are what press together).
+    The penetration is the smallest weighted distance ``W(x_j) d_j`` over the edges ``j`` of
+    ``poly``: ``d_j`` the vertex's distance from the edge's line, ``x_j`` how much less the
+    edge *faces* the vertex than the best-facing edge (facing: the edge's normal
+    anti-parallel to the normals of the two edges of ``verts`` meeting at the vertex), in
+    units of :data:`FACING_TOLERANCE`, and ``W`` (:func:`facing_weight`) 1 for the edges
+    within that band and rising steeply beyond. Among facing edges that is the nearest:
+    nearest alone picks the wrong edge when two corners meet (the paper's flat contact of
+    two closing scales: each top corner is nearer the other's top edge than its side, yet
+    the sides are what press together). The weight, unlike a cut-off, keeps the
+    penetration continuous where an edge leaves the band, or a vertex enters through an
+    edge that does not face it.
 
     Returns
     -------
     index : (k,) int, penetrating vertices; edge : (k,) int, penetrated edges;
-    delta : (k,) float, penetrations > 0; normal : (k, 2), unit inward edge normals
+    delta : (k,) float, penetrations ``W d`` > 0; normal : (k, 2), unit inward edge
+    normals; distance : (k,) the distances ``d``; x : (k,) the facing scores ``x``;
+    dx : (k,) ``dx / d theta`` of the vertex's body (``-dx`` for the edge's body)
     """
     n = _inward_normals(poly)
     # dist[i, j]: inward distance of vertex i from the line of edge j
     dist = np.einsum("ijk,jk->ij", verts[:, None, :] - poly[None, :, :], n)
     inside = np.flatnonzero(dist.min(axis=1) > 0.0)
     if len(inside) == 0:
-        return inside, inside, np.zeros(0), np.zeros((0, 2))
+        empty = np.zeros(0)
+        return inside, inside, empty, np.zeros((0, 2)), empty, empty, empty
     own = _inward_normals(verts)
     adjacent = np.stack((own[inside], np.roll(own, 1, axis=0)[inside]))  # (2, k, 2)
-    facing = np.einsum("aik,jk->aij", adjacent, n).min(axis=0)  # (k, edges); -1: facing
-    candidates = facing <= facing.min(axis=1, keepdims=True) + FACING_TOLERANCE
-    edge = np.where(candidates, dist[inside], np.inf).argmin(axis=1)
-    return inside, edge, dist[inside, edge], n[edge]
+    scores = np.einsum("aik,jk->aij", adjacent, n)  # (2, k, edges)
+    which = np.where(scores[1] < scores[0], 1, 0)  # the own edge facing edge j the most
+    facing = scores.min(axis=0)  # (k, edges); -1: facing
+    u = np.take_along_axis(adjacent.transpose(1, 0, 2)[:, :, None, :],
+                           which[:, None, :, None], axis=1)[:, 0]  # (k, edges, 2)
+    turn = -u[..., 1] * n[None, :, 0] + u[..., 0] * n[None, :, 1]  # (J u) . n
+    rows = np.arange(len(inside))
+    best = facing.argmin(axis=1)
+    x = (facing - facing[rows, best][:, None]) / FACING_TOLERANCE
+    dx = (turn - turn[rows, best][:, None]) / FACING_TOLERANCE
+    weighted = dist[inside] * facing_weight(x)[0]
+    edge = weighted.argmin(axis=1)
+    return (inside, edge, weighted[rows, edge], n[edge], dist[inside, edge], x[rows, edge],
+            dx[rows, edge])
 
 
 def _kind(count: int) -> str:
@@ -282,6 +330,9 @@ class _Hits(NamedTuple):
     point: np.ndarray  # (k, 2)
     normal: np.ndarray  # (k, 2), inward normal of the penetrated edge
     kind: str
+    distance: np.ndarray  # (k,) the distance d of delta = W(x) d
+    x: np.ndarray  # (k,) the facing score x
+    dx: np.ndarray  # (k,) dx / d theta of the vertex body
 
 
 def _crossing(poly_a: np.ndarray, poly_b: np.ndarray):
@@ -318,14 +369,18 @@ def _pair_hits(poly_a: np.ndarray, poly_b: np.ndarray) -> _Hits | None:
             return None
         delta, into_b, i, j, point, normal = crossing
         return _Hits(np.array([into_b]), np.array([i]), np.array([j]), np.array([delta]),
-                     point[None, :], normal[None, :], "crossing")
+                     point[None, :], normal[None, :], "crossing", np.array([delta]),
+                     np.zeros(1), np.zeros(1))
     cat = [np.concatenate((x, y)) for x, y in zip(ab, ba, strict=True)]
     point = np.concatenate((poly_a[ab[0]], poly_b[ba[0]]))
-    return _Hits(np.arange(k) < k_ab, cat[0], cat[1], cat[2], point, cat[3], _kind(k))
+    return _Hits(np.arange(k) < k_ab, cat[0], cat[1], cat[2], point, cat[3], _kind(k),
+                 cat[4], cat[5], cat[6])
 
 
-def _records(hits: _Hits, poly_a: int = 0, poly_b: int = 0, forces=None) -> list[ContactRecord]:
+def _records(hits: _Hits, poly_a: int = 0, poly_b: int = 0, forces=None,
+             couples=None) -> list[ContactRecord]:
     forces = np.full(len(hits.delta), np.nan) if forces is None else forces
+    couples = np.zeros(len(hits.delta)) if couples is None else couples
     return [
         ContactRecord(
             "ab" if hits.into_b[r] else "ba",
@@ -338,6 +393,7 @@ def _records(hits: _Hits, poly_a: int = 0, poly_b: int = 0, forces=None) -> list
             poly_a,
             poly_b,
             float(forces[r]),
+            float(couples[r]),
         )
         for r in range(len(hits.delta))
     ]
@@ -521,18 +577,45 @@ def pair_energy_gradient_hessian(
     found, length = _found(q_a, q_b, polys_a, polys_b, lengths_a, lengths_b, current)
     if not found:
         return 0.0, np.zeros(6), np.zeros((6, 6)), []
-    into_b, delta, point, normal = (
+    into_b, delta, point, normal, distance, x, dx = (
         np.concatenate([getattr(h, name) for _, _, h in found])
-        for name in ("into_b", "delta", "point", "normal")
+        for name in ("into_b", "delta", "point", "normal", "distance", "x", "dx")
     )
     u, f, k = _law(delta, length, width, contact_modulus, c1, c2, regularization)
-    grad, hess = _oriented_derivatives(into_b, point, normal, q_a, q_b)
+    grad_d, hess_d = _oriented_derivatives(into_b, point, normal, q_a, q_b)
+    grad, hess = _weighted(grad_d, hess_d, into_b, distance, x, dx)
     hessian = np.einsum("k,ki,kj->ij", k, grad, grad) + np.einsum("k,kij->ij", f, hess)
+    w, w1, _ = facing_weight(x)
+    normal_force, couple = f * w, f * distance * w1 * dx
     contacts, start = [], 0
     for i, j, h in found:
-        contacts += _records(h, i, j, f[start : start + len(h.delta)])
-        start += len(h.delta)
+        stop = start + len(h.delta)
+        contacts += _records(h, i, j, normal_force[start:stop], couple[start:stop])
+        start = stop
     return float(u.sum()), f @ grad, hessian, contacts
+
+
+def _weighted(grad_d, hess_d, into_b, distance, x, dx):
+    """Gradient and Hessian of ``delta = W(x) d`` from those of ``d`` (``(a, b)`` DOF
+    order): ``x`` depends on the two bodies' rotations only, ``dx`` on the vertex body's
+    and ``-dx`` on the edge body's, and its Hessian there is ``x [[-1, 1], [1, -1]]``
+    (the scores are cosines of the angle between the two bodies' normals)."""
+    w, w1, w2 = facing_weight(x)
+    k = len(x)
+    grad_x = np.zeros((k, 6))
+    rows = np.arange(k)
+    th_v, th_e = np.where(into_b, 2, 5), np.where(into_b, 5, 2)
+    grad_x[rows, th_v], grad_x[rows, th_e] = dx, -dx
+    hess_x = np.zeros((k, 6, 6))
+    hess_x[rows, th_v, th_v] = hess_x[rows, th_e, th_e] = -x
+    hess_x[rows, th_v, th_e] = hess_x[rows, th_e, th_v] = x
+    grad = w[:, None] * grad_d + (distance * w1)[:, None] * grad_x
+    cross = np.einsum("ki,kj->kij", grad_d, grad_x)
+    hess = (w[:, None, None] * hess_d + w1[:, None, None] * (cross + cross.transpose(0, 2, 1))
+            + distance[:, None, None] * (w2[:, None, None] * np.einsum("ki,kj->kij", grad_x,
+                                                                       grad_x)
+                                         + w1[:, None, None] * hess_x))
+    return grad, hess
 
 
 def pair_energy(

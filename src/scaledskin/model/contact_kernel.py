@@ -38,7 +38,7 @@ and Hessian are on the six DOFs ``(X_a, Y_a, Th_a, X_b, Y_b, Th_b)``, zero when 
 penetrates. Records, one per penetrating vertex, follow the reference order: pairs in the
 given (lexicographic) order, polygon pairs ``(i, j)`` with ``i`` over a's polygons, a's
 vertices into b first, then b's into a, ascending vertex index. They are returned as two
-tables, ``ints`` (m, 9) with columns :data:`INT_COLUMNS` and ``floats`` (m, 6) with columns
+tables, ``ints`` (m, 9) with columns :data:`INT_COLUMNS` and ``floats`` (m, 9) with columns
 :data:`FLOAT_COLUMNS`, wrapped by :class:`ContactTable`.
 
 Units: any consistent set (the project uses mm, N, MPa); angles in rad. Energies are
@@ -53,7 +53,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numba
 import numpy as np
 
-from .contact import FACING_TOLERANCE
+from .contact import FACING_PENALTY, FACING_TOLERANCE
 from .contact_broad import _boxes_overlap, body_boxes, candidate_pairs
 from .rigid import place
 
@@ -82,7 +82,10 @@ INT_COLUMNS = ("pair", "body_a", "body_b", "poly_a", "poly_b", "into_b", "vertex
 inside b, the penetrating vertex, the penetrated edge (vertices ``edge``, ``edge + 1``) and
 the number of penetrating vertices of that polygon pair (1 sharp, 2 flat, >= 3 deep; 0 for
 the one record of a crossing, :func:`_crossing`)."""
-FLOAT_COLUMNS = ("delta", "force", "point_x", "point_y", "normal_x", "normal_y")
+FLOAT_COLUMNS = ("delta", "force", "point_x", "point_y", "normal_x", "normal_y", "distance",
+                 "facing_x", "facing_dx")
+#: the width of the float table
+N_FLOATS = len(FLOAT_COLUMNS)
 """Columns of the float record table: penetration (length), force magnitude (force),
 current vertex (length), unit inward normal of the penetrated edge."""
 
@@ -138,6 +141,7 @@ def _penetrations(cur, nrm, pv, pe, into_b, tol, ints, floats, m):
     """
     dist = np.empty(_N_V)
     facing = np.empty(_N_V)
+    turn = np.empty(_N_V)
     for i in range(_N_V):
         inside = True
         for j in range(_N_V):
@@ -147,22 +151,39 @@ def _penetrations(cur, nrm, pv, pe, into_b, tol, ints, floats, m):
         if not inside:
             continue
         prev = (i + _N_V - 1) % _N_V  # the two edges of pv meeting at vertex i: i and i - 1
-        best_facing = np.inf
+        best, best_at = np.inf, -1
         for j in range(_N_V):
             f_own = nrm[pv, i, 0] * nrm[pe, j, 0] + nrm[pv, i, 1] * nrm[pe, j, 1]
             f_prev = nrm[pv, prev, 0] * nrm[pe, j, 0] + nrm[pv, prev, 1] * nrm[pe, j, 1]
+            o = prev if f_prev < f_own else i  # the own edge that faces edge j the most
             facing[j] = min(f_own, f_prev)
-            best_facing = min(best_facing, facing[j])
-        edge, nearest = -1, np.inf
+            # d facing / d theta of the vertex's body: (J u) . n, J the quarter turn
+            turn[j] = -nrm[pv, o, 1] * nrm[pe, j, 0] + nrm[pv, o, 0] * nrm[pe, j, 1]
+            if facing[j] < best:
+                best, best_at = facing[j], j
+        edge, nearest, raw, x_at, dx_at = -1, np.inf, 0.0, 0.0, 0.0
         for j in range(_N_V):
-            if facing[j] <= best_facing + tol and dist[j] < nearest:  # argmin: first wins
-                edge, nearest = j, dist[j]
+            x = (facing[j] - best) / tol
+            w, _, _ = _facing_weight(x)
+            if dist[j] * w < nearest:  # argmin: first wins
+                edge, nearest, raw = j, dist[j] * w, dist[j]
+                x_at, dx_at = x, (turn[j] - turn[best_at]) / tol
         ints[m, 5], ints[m, 6], ints[m, 7] = into_b, i, edge
         floats[m, 0] = nearest
         floats[m, 2], floats[m, 3] = cur[pv, i, 0], cur[pv, i, 1]
         floats[m, 4], floats[m, 5] = nrm[pe, edge, 0], nrm[pe, edge, 1]
+        floats[m, 6], floats[m, 7], floats[m, 8] = raw, x_at, dx_at
         m += 1
     return m
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _facing_weight(x):
+    """:func:`.contact.facing_weight`: ``W``, ``dW/dx``, ``d2W/dx2`` at ``x``."""
+    if x <= 1.0:
+        return 1.0, 0.0, 0.0
+    return (1.0 + FACING_PENALTY * (x - 1.0) ** 2, 2.0 * FACING_PENALTY * (x - 1.0),
+            2.0 * FACING_PENALTY)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -192,6 +213,7 @@ def _crossing(cur, nrm, pa, pb, ints, floats, m):
     floats[m, 0] = best
     floats[m, 2], floats[m, 3] = cur[b_poly, b_vertex, 0], cur[b_poly, b_vertex, 1]
     floats[m, 4], floats[m, 5] = nrm[b_other, b_edge, 0], nrm[b_other, b_edge, 1]
+    floats[m, 6], floats[m, 7], floats[m, 8] = best, 0.0, 0.0
     return m + 1
 
 
@@ -298,7 +320,7 @@ def contact_energy_only(q, body_dofs, poly_ref, poly_length, body_first_poly, bo
     _check(q, body_dofs, poly_ref, body_first_poly, pairs, regularization)
     cur, nrm, box = _geometry(q, body_dofs, poly_ref, body_first_poly, pairs)
     ints = np.empty((_MAX_HITS, 9), dtype=np.int64)  # rows of one polygon pair at a time
-    floats = np.empty((_MAX_HITS, 6))
+    floats = np.empty((_MAX_HITS, N_FLOATS))
     first = body_first_poly
     total = 0.0
     for k in range(pairs.shape[0]):
@@ -334,7 +356,7 @@ def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, b
         pairs[k, 0]`` (force; force * length for rotations); zero without penetration
     hess : (n_c, 6, 6) float64, symmetric, exact for fixed vertex / edge identities
     ints : (m, 9) int64, one row per penetrating vertex, columns :data:`INT_COLUMNS`
-    floats : (m, 6) float64, columns :data:`FLOAT_COLUMNS`
+    floats : (m, 9) float64, columns :data:`FLOAT_COLUMNS`
 
     Scattering ``grad[k]`` and ``hess[k]`` onto ``body_dofs[pairs[k]].ravel()`` gives what
     the per-pair loop over :func:`.contact.pair_energy_gradient_hessian` adds into the
@@ -346,12 +368,13 @@ def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, b
     cur, nrm, box = _geometry(q, body_dofs, poly_ref, first, pairs)
     bound = _record_bound(pairs, first)
     ints = np.empty((bound, 9), dtype=np.int64)
-    floats = np.empty((bound, 6))
+    floats = np.empty((bound, N_FLOATS))
     grad = np.zeros((n_c, 6))
     hess = np.zeros((n_c, 6, 6))
     kgg = np.empty((6, 6))
     fh = np.empty((6, 6))
     g = np.empty(6)
+    ge = np.empty(6)
     total, m = 0.0, 0
     for k in range(n_c):
         start = m
@@ -370,7 +393,9 @@ def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, b
             pen = first[b] + ints[r, 4] if into_b else first[a] + ints[r, 3]
             u, f, stiff = _law(floats[r, 0], poly_length[pen], width, modulus, c1, c2,
                                regularization)
-            floats[r, 1] = f
+            raw, x, dx = floats[r, 6], floats[r, 7], floats[r, 8]
+            w, w1, w2 = _facing_weight(x)
+            floats[r, 1] = f * w  # the normal force on the vertex (with the facing penalty)
             pair_total += u
             px, py, n0, n1 = floats[r, 2], floats[r, 3], floats[r, 4], floats[r, 5]
             # _penetration_derivatives in (vertex body, edge body) order, placed at offsets
@@ -382,19 +407,38 @@ def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, b
             rvx, rvy, rex, rey = px - xv, py - yv, px - xe, py - ye
             g[ov], g[ov + 1], g[ov + 2] = n0, n1, rvx * n1 - rvy * n0
             g[oe], g[oe + 1], g[oe + 2] = -n0, -n1, -(rex * n1 - rey * n0)
+            th_v, th_e = ov + 2, oe + 2
+            # delta = W(x) d: its gradient W grad d + d W' grad x, grad x = dx on the
+            # vertex body's rotation and -dx on the edge body's
             for i in range(6):
-                grad[k, i] += f * g[i]
+                ge[i] = w * g[i]
+            ge[th_v] += raw * w1 * dx
+            ge[th_e] -= raw * w1 * dx
+            for i in range(6):
+                grad[k, i] += f * ge[i]
                 for j in range(6):
-                    kgg[i, j] += stiff * g[i] * g[j]
+                    kgg[i, j] += stiff * ge[i] * ge[j]
+            fw = f * w
             nr_v = n0 * rvx + n1 * rvy
             nr_e = n0 * rex + n1 * rey
-            th_e = oe + 2
             for i, value in ((ov, -n1), (ov + 1, n0), (oe, n1), (oe + 1, -n0),
                              (ov + 2, nr_v)):
-                fh[i, th_e] += f * value
-                fh[th_e, i] += f * value
-            fh[ov + 2, ov + 2] += f * -nr_v
-            fh[th_e, th_e] += f * -nr_e
+                fh[i, th_e] += fw * value
+                fh[th_e, i] += fw * value
+            fh[ov + 2, ov + 2] += fw * -nr_v
+            fh[th_e, th_e] += fw * -nr_e
+            if w1 != 0.0:  # W' (grad d grad x + grad x grad d) + d (W'' grad x grad x
+                # + W' hess x), hess x = x [[-1, 1], [1, -1]] on the two rotations
+                for i in range(6):
+                    fh[i, th_v] += f * w1 * g[i] * dx
+                    fh[th_v, i] += f * w1 * g[i] * dx
+                    fh[i, th_e] -= f * w1 * g[i] * dx
+                    fh[th_e, i] -= f * w1 * g[i] * dx
+                c2x = f * raw * (w2 * dx * dx - w1 * x)
+                fh[th_v, th_v] += c2x
+                fh[th_e, th_e] += c2x
+                fh[th_v, th_e] -= c2x
+                fh[th_e, th_v] -= c2x
         for i in range(6):
             for j in range(6):
                 hess[k, i, j] = kgg[i, j] + fh[i, j]
@@ -438,7 +482,7 @@ def pack_bodies(bodies: Sequence[Body]):
 class ContactTable(NamedTuple):
     """Contact records as two tables, one row per penetrating vertex.
 
-    ``ints`` (m, 9) int64 with columns :data:`INT_COLUMNS`, ``floats`` (m, 6) float64 with
+    ``ints`` (m, 9) int64 with columns :data:`INT_COLUMNS`, ``floats`` (m, 9) float64 with
     columns :data:`FLOAT_COLUMNS`; the properties are views of their columns.
     """
 
@@ -514,15 +558,18 @@ class ContactTable(NamedTuple):
         """The records as :class:`.contact.BodyContact` objects, as the per-pair functions
         of :mod:`.contact` give them (a Python loop: for reports, not for the solver's inner
         loop)."""
-        from .contact import BodyContact, ContactRecord
+        from .contact import BodyContact, ContactRecord, facing_weight
 
         kinds = {0: "crossing", 1: "sharp", 2: "flat"}
+        w, w1, _ = facing_weight(self.floats[:, 7])
+        # the couple F d W' dx, F = force / W the law's force
+        couple = self.floats[:, 1] / w * self.floats[:, 6] * w1 * self.floats[:, 8]
         return tuple(
             BodyContact((int(row[1]), int(row[2])), ContactRecord(
                 "ab" if row[5] else "ba", int(row[6]), int(row[7]), float(val[0]),
                 kinds.get(int(row[8]), "deep"), val[2:4].copy(), val[4:6].copy(),
-                int(row[3]), int(row[4]), float(val[1])))
-            for row, val in zip(self.ints, self.floats, strict=True))
+                int(row[3]), int(row[4]), float(val[1]), float(c)))
+            for row, val, c in zip(self.ints, self.floats, couple, strict=True))
 
 
 @dataclass(frozen=True, eq=False)
