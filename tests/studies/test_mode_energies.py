@@ -29,11 +29,12 @@ def test_a_mirror_symmetric_design_has_one_mode_i_energy(steps):
 
 
 def test_the_difference_left_is_the_imperfections_linear_effect():
-    # the curved stress-free reference (the imperfection) is what is not mirror-symmetric:
-    # the mode bowing with it and the mode bowing against it differ at first order in
-    # kappa0 (a property of the model measured here, not of the method: interpolation
-    # errors would not scale with kappa0), so a hundred times the imperfection gives a
-    # hundred times the difference, to 10 %
+    # the curved stress-free reference (the imperfection, a shallow arch) is what is not
+    # mirror-symmetric: its slope w0' adds w0' v' to the axial strain, and since the ends
+    # are clamped int w0' v' = -kappa0 int v, linear in kappa0 and odd in the mode's sign,
+    # so the mode bowing with the arch and the one bowing against it differ at first order
+    # (interpolation errors would not scale with kappa0): a hundred times the imperfection
+    # gives a hundred times the difference, to 10 %
     small = _mode_i_energies(1e-6, 60)
     large = _mode_i_energies(1e-4, 60)
     ratio = (large[1] - large[0]) / (small[1] - small[0])
