@@ -9,6 +9,7 @@ from solver_fakes import Ev
 from scaledskin.model.tangent import BandedTangent
 from scaledskin.solve.newton import SolverSettings
 from scaledskin.solve.path import (
+    SHORTEST_STEP,
     STALL_CUTS,
     PathPoint,
     _extrapolations,
@@ -236,19 +237,32 @@ def _ends_at_one():
 
 def test_a_path_closing_in_on_a_limit_ends_as_stalled():
     # each sub-step that converges is shorter than the one before (they close in on t = 1,
-    # and each resets the count of cuts in a row): the path ends once a sub-step would be
-    # shorter than the nominal step (1.0) over 2^max_cuts = 8, instead of crawling on
+    # and each resets the count of cuts in a row): the path ends after STALL_CUTS * max_cuts
+    # cuts within the step instead of crawling on
     result = follow_path(_ends_at_one(), np.zeros(2), [0.0, 0.5, 1.5],
                          SolverSettings(max_cuts=3))
     assert result.status is Status.NONFINITE
-    assert "the step fell below 1/2^3 of its nominal length: stalled" in result.message
-    assert result.cuts < STALL_CUTS * 3 + 1  # before the count of cuts within a step
-    assert 1.0 - 1 / 8 <= result.points[-1].t < 1.0
+    assert f"{STALL_CUTS * 3 + 1} cuts within one step: stalled" in result.message
+    assert result.cuts == STALL_CUTS * 3 + 1
+    assert 1.0 - 1e-3 < result.points[-1].t < 1.0
+
+
+def test_no_sub_step_is_shorter_than_the_floor():
+    # with cuts enough to pass the stall count, the sub-steps closing in on t = 1 would
+    # halve on toward round-off; below SHORTEST_STEP of the nominal step the path ends
+    result = follow_path(_ends_at_one(), np.zeros(2), [0.0, 0.5, 1.5],
+                         SolverSettings(max_cuts=40))
+    assert "the step fell below 1e-09 of its nominal length: stalled" in result.message
+    t = np.array([p.t for p in result.points])
+    assert np.diff(t).min() >= SHORTEST_STEP * 1.0
 
 
 def test_a_path_that_stalls_below_round_off_ends_diverged():
-    # with 60 cuts allowed the sub-steps reach round-off of t = 1 before the cut limit
-    result = follow_path(_ends_at_one(), np.zeros(2), [0.0, 0.5, 1.5],
+    # with 60 cuts allowed and a requested step of 2e-8 at t = 1, the sub-steps reach the
+    # round-off of t (1.1e-16) before the floor (SHORTEST_STEP of 2e-8 = 2e-17) and the
+    # cut limit
+    start = 1.0 - 1e-8
+    result = follow_path(_ends_at_one(), np.array([start, start]), [start, 1.0 + 1e-8],
                          SolverSettings(max_cuts=60, max_solves_per_step=10_000))
     assert result.cuts < STALL_CUTS * 60  # round-off comes first
     assert result.status is Status.DIVERGED

@@ -59,8 +59,11 @@ def stalled():
 def test_a_stalled_compression_ends_with_a_clear_status(stalled):
     assert stalled.status is Status.DIVERGED
     assert "stalled" in stalled.message
-    # no sub-step is shorter than the nominal step (0.5) over 2^max_cuts
-    assert np.diff(stalled.end_shortening).min() >= 0.5 / 2**10
+    # no two states at one delta_L: no sub-step shorter than SHORTEST_STEP of the nominal
+    # step (0.5 mm); before, 87 rows piled up at delta_L = 1.088
+    from scaledskin.solve.path import SHORTEST_STEP
+
+    assert np.diff(stalled.end_shortening).min() >= SHORTEST_STEP * 0.5
 
 
 def test_a_stalled_compression_has_no_critical_force_and_warns_of_its_strain(stalled):

@@ -31,6 +31,10 @@ from .status import Status
 
 __all__ = ["PathPoint", "PathResult", "Problem", "clear_stop", "follow_path", "request_stop"]
 
+#: no sub-step shorter than this fraction of its requested step: shorter ones only pile up
+#: states at one parameter value (a stall that resets the count of cuts in a row)
+SHORTEST_STEP = 1e-9
+
 #: a requested step ends the path after this many times ``max_cuts`` cuts in all, even when
 #: sub-steps in between converge (a stall)
 STALL_CUTS = 4
@@ -205,16 +209,16 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if not result.converged:
                 state["cuts"], consecutive, h = state["cuts"] + 1, consecutive + 1, 0.5 * h
                 cuts_here += 1
-                # at most max_cuts cuts in a row, no sub-step shorter than the nominal step
-                # over 2^max_cuts, and STALL_CUTS max_cuts within one step: sub-steps that
+                # at most max_cuts cuts in a row, no sub-step shorter than SHORTEST_STEP of the
+                # nominal step, and STALL_CUTS max_cuts within one step: sub-steps that
                 # converge ever shorter (a path closing in on a limit it cannot pass, a jam)
                 # reset the first count and would crawl on for ever
-                shortest = abs(nominal) * 0.5**settings.max_cuts
+                shortest = abs(nominal) * SHORTEST_STEP
                 if consecutive > settings.max_cuts or cuts_here > stall or abs(h) < shortest:
                     status = Status.DIVERGED if result.finite else Status.NONFINITE
                     why = ("" if consecutive > settings.max_cuts else
-                           f" (the step fell below 1/2^{settings.max_cuts} of its nominal "
-                           "length: stalled)" if abs(h) < shortest else
+                           f" (the step fell below {SHORTEST_STEP:g} of its nominal length: "
+                           "stalled)" if abs(h) < shortest else
                            f" ({cuts_here} cuts within one step: stalled)")
                     return end(status, f"no convergence near t = {t:.6g} after "
                                f"{consecutive} step cuts" + why)
