@@ -390,10 +390,10 @@ class Design(_Frozen):
 
         terms = {"L_m": m.length, "E A": m.axial_stiffness, "E I": m.bending_stiffness,
                  "E I / L_m^2": ratio(m.bending_stiffness, m.length * m.length)}
-        for group in self.scales:
-            terms["E_ct w t"] = group.contact_modulus * m.width * group.thickness
+        for i, group in enumerate(self.scales):
+            terms[f"scales.{i}: E_ct w t"] = group.contact_modulus * m.width * group.thickness
             scale_length = abs(group.scale_starts(m.length)[1])
-            terms["c1 E_ct w L (contact force scale)"] = (
+            terms[f"scales.{i}: c1 E_ct w L (contact force scale)"] = (
                 self.contact.c1 * group.contact_modulus * m.width * max(scale_length, small))
         if self.bond is not None:
             b = self.bond

@@ -92,6 +92,8 @@ def test_p7_passes_where_the_intrados_rises_and_pushes_ii_toward_it():
     (fig6(six=land(mode("Ie", -0.18, 3.0, True, right=1.0), mode("II", 0.02, 6.0, False),
                    mode("Ii", 0.19, 3.4, True, left=2.6))), "Ie not more stable than Ii"),
     (fig6(six=land(mode("Ie", -0.18, 8.0, True), jam_at=-0.1)), "N_s=6: jammed"),
+    # a failed N_s = 3 probe shows nothing, not "no contact"
+    ({**fig6(), 3: land(stopped=True)}, "N_s=3: the probe stopped"),
 ])
 def test_p7_fails_on_each_part_of_the_claim(results, words):
     verdict = p7_one_face(results, TOL)
@@ -121,6 +123,10 @@ def test_p8_passes_where_only_the_stiffest_jams_short_of_ii():
     # the stiffest jams, but past the centre, on the intrados side
     ({3: land(ie(15.5), jam_at=0.1), 9: land(ie(9.0), mode("II", 0.0, 18.0, False),
                                              mode("Ii", 0.17, 12.0, True))}, "not around Ie"),
+    # the others' probes stopped in the solver: no evidence that they do not jam
+    ({3: land(ie(15.5), jam_at=-0.13), 9: land(ie(9.0), stopped=True)},
+     "the probe stopped: N_s=9"),
+    ({}, "no design"),
 ])
 def test_p8_fails_unless_the_stiffest_alone_jams_around_ie(results, words):
     verdict = p8_jams_around_ie(results, TOL)
@@ -168,6 +174,7 @@ def test_p10_passes_where_the_barrier_rises_to_0_06_and_is_lost_at_0_09():
      "t*=0.06: the probe stopped"),
     ({0.02: ii(-1), 0.04: ii(1.5), 0.06: ii(1.0), 0.09: ii(-1)}, "does not rise"),
     ({0.02: ii(-1), 0.04: ii(1.0), 0.06: ii(1.5), 0.09: ii(0.5)}, "still stable at t*=0.09"),
+    ({0.04: ii(1.0)}, "1 thicknesses"),
 ])
 def test_p10_fails_where_the_thickness_does_not_act_as_the_paper_says(results, words):
     verdict = p10_thickness(results)

@@ -1,6 +1,7 @@
 """The size guard (studies.size): estimates from the design alone, refusal beyond the
 limits, ``allow_large`` to go on anyway."""
 
+import numpy as np
 import pytest
 
 import scaledskin
@@ -67,3 +68,31 @@ def test_a_landscape_is_guarded_too():
     design = scaledskin.design_from_dict(STRIP)
     with pytest.raises(StudyTooLarge):
         scaledskin.landscape(design, steps=10_000_000)
+
+
+def test_the_estimate_is_exact_on_random_layouts():
+    # one or two faces, uniform layouts of 1-8 scales, either bond, coarse to fine meshes:
+    # the estimate counts with the mesher's own code (model.assembly.mesh_size), so it must
+    # match what build_model builds on every one (a bonded design with 7 bottom and 2 top
+    # scales was 198 estimated against 438 built before)
+    from scaledskin.model.assembly import build_model
+
+    rng = np.random.default_rng(1)
+    checked = 0
+    for _ in range(120):
+        groups = [{"face": face, "count": int(rng.integers(1, 9)), "thickness": 1.0,
+                   "gap": float(rng.uniform(0.2, 2.0)), "contact_modulus": 3000.0}
+                  for face in ("top", "bottom") if rng.random() < 0.7]
+        data = {**STRIP, "scales": groups,
+                "mesh": {"elements_per_segment": int(rng.integers(1, 10))}}
+        if rng.random() < 0.5:
+            data["bond"] = {}
+        try:
+            design = scaledskin.design_from_dict(data)
+        except scaledskin.DesignError:
+            continue
+        model = build_model(design)
+        size = estimate_size(design, 2)
+        assert (size.dofs, size.elements) == (model.n_dof, len(model.l0)), data
+        checked += 1
+    assert checked > 50

@@ -105,12 +105,17 @@ def _stop_on_signals() -> None:
     signal.signal(signal.SIGTERM, handler)
 
 
-def _raise_on_signals() -> None:
-    """SIGTERM stops the run as Ctrl-C does (a ``KeyboardInterrupt``): for a process that
-    only waits on its workers."""
+def _exit_on_signals(out: Path) -> None:
+    """Ctrl-C and SIGTERM end ``reproduce`` at once (exit 130), for a process that only
+    waits on its workers: an exception would wait for the pool to shut down, the running
+    studies finishing first. Each worker exits as soon as its parent is gone
+    (``reproduce._worker_start``); the folder's lock goes with the process."""
 
     def handler(signum, frame):
-        raise KeyboardInterrupt
+        sys.stderr.write(f"scaledskin: interrupted; {out / 'report.md'} is not written (the "
+                         "studies that finished are in their folders)\n")
+        sys.stderr.flush()
+        os._exit(EXIT_INTERRUPTED)
 
     signal.signal(signal.SIGINT, handler)
     signal.signal(signal.SIGTERM, handler)
@@ -170,6 +175,9 @@ def _run_study(study: str, out: Path, compute, **save_options):
                 _internal(f"{study}'s files", exc)
     except OutputBusy as exc:
         _fail(f"--out {exc}")
+    except KeyboardInterrupt:  # a second Ctrl-C, outside the path's steps
+        _fail(f"the {study} was stopped at once; {out} holds what was written before",
+              EXIT_INTERRUPTED)
     except OSError as exc:
         _fail(f"--out {out}: cannot write there ({exc.strerror or exc})")
     return result
@@ -297,7 +305,7 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
     from .io import OutputBusy, output_lock
 
     _out_folder(out)
-    _raise_on_signals()
+    _exit_on_signals(out)
     try:
         with output_lock(out), tqdm(desc="paper designs", unit="design",
                                     disable=quiet) as bar:
@@ -311,13 +319,6 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
                                tolerances=overrides or None, progress=advance)
     except OutputBusy as exc:
         _fail(f"--out {exc}")
-    except KeyboardInterrupt:
-        click.echo(f"scaledskin: interrupted; {out / 'report.md'} is not written (the studies "
-                   "that finished are in their folders)", err=True)
-        sys.stderr.flush()
-        # at once, without waiting for the workers' studies: each exits when its parent is
-        # gone (reproduce._worker_start)
-        os._exit(EXIT_INTERRUPTED)
     except OSError as exc:
         _fail(f"the results could not be written into {out}: {exc.strerror or exc}",
               EXIT_OUTPUT)

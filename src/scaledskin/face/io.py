@@ -130,12 +130,14 @@ def _begin(directory: Path) -> None:
         summary = directory / name
         if summary.is_file():
             try:
-                listed += [str(f) for f in
-                           json.loads(summary.read_text(encoding="utf-8")).get("files", [])]
+                data = json.loads(summary.read_text(encoding="utf-8"))
+                ours = data.get("software", {}).get("name") == "scaledskin"
+                listed += [str(f) for f in data.get("files", []) if ours]
             except (OSError, ValueError, AttributeError, TypeError):
                 pass
             summary.unlink()
-    for name in [*listed, *STUDY_FILES]:
+    # only names a study writes: a summary's list is never trusted beyond them
+    for name in [n for n in listed if n in STUDY_FILES] + list(STUDY_FILES):
         stale = directory / name
         if stale.parent == directory and stale.is_file():
             stale.unlink()
@@ -403,8 +405,14 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
                                 "study (a run writes its summary last)")
     summary = json.loads((directory / kind).read_text(encoding="utf-8"))
     design = design_from_dict(summary["design"], source=str(directory / kind))
-    with np.load(directory / "states.npz") as data:
-        arrays = {k: data[k] for k in data.files}
+    try:
+        with np.load(directory / "states.npz") as data:
+            arrays = {k: data[k] for k in data.files}
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{directory}: no states.npz beside {kind} (a study saved by "
+                                "scaledskin 0.2 or later has one)") from None
+    if "states" not in arrays:
+        raise ValueError(f"{directory / 'states.npz'}: holds no states")
     model = build_model(design)
     states = tuple(arrays.pop("states"))
     n = model.n_dof

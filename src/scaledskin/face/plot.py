@@ -54,7 +54,7 @@ def _save(fig: Figure, path: Path) -> Path:
 
 
 def _colors(name: str, count: int) -> np.ndarray:
-    return matplotlib.colormaps[name](np.linspace(0, 0.9, max(1, count)))
+    return matplotlib.colormaps[name](np.linspace(0, 0.9, count))
 
 
 def _units(design) -> tuple[str, str]:

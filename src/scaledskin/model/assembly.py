@@ -26,7 +26,7 @@ from .layout import ScalePlacement, bonded_regions, free_segments, placements
 from .rigid import place, place_points
 from .tangent import LayoutCache
 
-__all__ = ["Body", "MembranePoint", "Model", "build_model"]
+__all__ = ["Body", "MembranePoint", "Model", "build_model", "mesh_size"]
 
 
 @dataclass(frozen=True)
@@ -196,6 +196,22 @@ def _make_body(numbering, design, s0, s1, scales, is_clamp) -> Body:
     return Body(numbering.take(), reference, (s0, s1), polygons,
                 tuple(s.length for s in scales), tuple(s.contact_modulus for s in scales),
                 is_clamp, edges, faces=tuple(sorted({s.face for s in scales})))
+
+
+def mesh_size(design: Design) -> tuple[int, int, int]:
+    """``(elements, bodies, dofs)`` of the model :func:`build_model` would build, counted
+    by the same meshing (no arrays built): for a size estimate before building."""
+    length = design.membrane.length
+    scales = placements(design)
+    if design.bond is not None:
+        cuts = sorted({0.0, length} | {v for s in scales for v in (s.x0, s.x1)})
+        nodes = np.unique(np.concatenate(
+            [_segment_nodes(a, b, design) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]))
+        return len(nodes) - 1, len(scales), 3 * (len(nodes) + len(scales))
+    regions = bonded_regions(scales)
+    counts = [len(_segment_nodes(a, b, design)) for a, b in free_segments(length, regions)]
+    inner = sum(n - 2 for n in counts)
+    return sum(n - 1 for n in counts), len(regions), 3 * (inner + 2 + len(regions))
 
 
 def build_model(design: Design) -> Model:

@@ -81,6 +81,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .contact_kernel import FACING_PENALTY, FACING_TOLERANCE
 from .geometry import rotation
 
 C1 = 1.1
@@ -252,11 +253,10 @@ def _inward_normals(poly: np.ndarray) -> np.ndarray:
     return np.stack((-t[:, 1], t[:, 0]), axis=1) / np.hypot(t[:, 0], t[:, 1])[:, None]
 
 
-#: edges whose facing score is within this of the best one count as facing the vertex
-FACING_TOLERANCE = 0.25
-#: how fast the distance to an edge that does not face the vertex is weighted up beyond
-#: the facing band (:func:`facing_weight`)
-FACING_PENALTY = 100.0
+# FACING_TOLERANCE (edges whose facing score is within it of the best one face the vertex)
+# and FACING_PENALTY (how fast the distance to an edge beyond that band is weighted up,
+# :func:`facing_weight`) live in the compiled kernel's module, which numba compiles them
+# into: an edit there, not here, invalidates its cache
 
 
 def facing_weight(x):

@@ -53,7 +53,6 @@ from typing import TYPE_CHECKING, NamedTuple
 import numba
 import numpy as np
 
-from .contact import FACING_PENALTY, FACING_TOLERANCE
 from .contact_broad import _boxes_overlap, body_boxes, candidate_pairs
 from .rigid import place
 
@@ -62,6 +61,14 @@ if TYPE_CHECKING:
 
     from .assembly import Body, Model
     from .contact import BodyContact
+
+#: edges whose facing score is within this of the best one count as facing the vertex
+#: (:func:`.contact._penetrations`)
+FACING_TOLERANCE = 0.25
+#: how fast the distance to an edge that does not face the vertex is weighted up beyond
+#: the facing band (:func:`.contact.facing_weight`). Defined here, where the kernels are
+#: compiled with it: numba's cache notices an edit of this file only
+FACING_PENALTY = 100.0
 
 __all__ = [
     "FLOAT_COLUMNS",

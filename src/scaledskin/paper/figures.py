@@ -219,7 +219,8 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     runs = {mode: _done(compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond),
                                  to=6.0, steps=120))
             for mode, sign in (("Ie", 1.0), ("Ii", -1.0))}
-    ratio = runs["Ie"].critical_force / bare.critical_force
+    f_ie, f_bare = runs["Ie"].critical_force, bare.critical_force
+    ratio = f_ie / f_bare if f_ie is not None and f_bare else float("nan")
     ii, ie = runs["Ii"], runs["Ie"]
     first, closed = ii.first_contact_delta_L, ii.all_closed_delta_L
     tol = resolved(tolerances)

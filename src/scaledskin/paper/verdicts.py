@@ -71,7 +71,9 @@ def p7_one_face(results: Mapping[int, LandscapeResult], tol: Mapping[str, float]
     stays unstable, Ie is lower than Ii and more stable (a higher barrier)."""
     failures = []
     three = results.get(3)
-    if three is None or int(np.max(three.n_contacts, initial=0)) > 0:
+    if three is None or _outcome(three) or not len(three.n_contacts):
+        failures.append(f"N_s=3: {_outcome(three) if three is not None else 'missing'}")
+    elif int(np.max(three.n_contacts)) > 0:
         failures.append("N_s=3 touches")
     for n in sorted(k for k in results if k != 3):
         r = results[n]
@@ -103,6 +105,8 @@ def p8_jams_around_ie(results: Mapping[int, LandscapeResult],
     """P8, figure 7b (results by ``N_s``): the stiffest design (the highest ``U*`` at its
     mode Ie) is jammed around Ie (its probe stops on Ie's side of ``delta_T* = 0``, short
     of mode II) and the others are not."""
+    if not results:
+        return Verdict(False, "no design")
     stiffness = {n: max((m.U_star for m in _modes(r, "Ie")), default=-np.inf)
                  for n, r in results.items()}
     stiffest = max(stiffness, key=stiffness.get)
@@ -118,6 +122,10 @@ def p8_jams_around_ie(results: Mapping[int, LandscapeResult],
     others = [n for n in results if n != stiffest and results[n].jammed]
     if others:
         failures.append("jammed too: " + ", ".join(f"N_s={n}" for n in sorted(others)))
+    stopped = [n for n in results if n != stiffest and _outcome(results[n])
+               and not results[n].jammed]
+    if stopped:  # a probe the solver stopped shows neither a jam nor its absence
+        failures.append("the probe stopped: " + ", ".join(f"N_s={n}" for n in sorted(stopped)))
     return Verdict.of(failures)
 
 
@@ -155,6 +163,8 @@ def p10_thickness(results: Mapping[float, LandscapeResult]) -> Verdict:
     stable with the thickness up to 0.06 (its barrier rises), and at 0.09 it is unstable
     again."""
     ts = sorted(results)
+    if len(ts) < 3:
+        return Verdict(False, f"{len(ts)} thicknesses: the claim needs a rise and a loss")
     barriers = {t: _barrier(results[t]) for t in ts}
     failures = [f"t*={t:g}: {_outcome(results[t]) or 'no II'}" for t in ts
                 if barriers[t] is None]

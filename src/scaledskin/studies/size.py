@@ -11,11 +11,11 @@ time itself).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from ..design import Design
-from ..model.layout import bonded_regions, free_segments, placements
+from ..model.assembly import mesh_size
+from ..model.layout import placements
 from ..solve.status import StudyArgumentError
 
 __all__ = ["MEMORY_LIMIT", "TIME_LIMIT", "SizeEstimate", "StudyTooLarge", "check_size",
@@ -91,20 +91,7 @@ def estimate_size(design: Design, states: int) -> SizeEstimate:
     SizeEstimate
     """
     scales = placements(design)
-    regions = bonded_regions(scales)
-    limit = design.element_length_limit
-    per_segment = design.mesh.elements_per_segment
-    spans = list(free_segments(design.membrane.length, regions))
-    if design.bond is not None:  # the membrane under the scales is meshed too
-        spans += [(r.x0, r.x1) for r in regions]
-    counts = [max(per_segment, math.ceil((b - a) / limit)) for a, b in spans if b > a]
-    elements = sum(counts)
-    if design.bond is not None:  # every node is free, each scale is a body
-        bodies = len(scales)
-        dofs = 3 * (elements + 1 + bodies)
-    else:  # the inner nodes of each free span, the two clamped end nodes, the bodies
-        bodies = len(regions)
-        dofs = 3 * (elements - len(counts) + 2 + bodies)
+    elements, bodies, dofs = mesh_size(design)
     faces: dict[str, int] = {}
     for scale in scales:
         faces[scale.face] = faces.get(scale.face, 0) + 1
