@@ -53,7 +53,7 @@ def stalled():
         "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
         "scales": [{"face": "bottom", "count": 10, "thickness": 2.5, "gap": 0.1,
                     "contact_modulus": 3000.0}]})
-    return scaledskin.compress(design, to=15.0, steps=30)
+    return scaledskin.compress(design, to=3.0, steps=6)  # the stall comes at 1.09 mm
 
 
 def test_a_stalled_compression_ends_with_a_clear_status(stalled):
