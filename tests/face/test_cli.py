@@ -383,6 +383,7 @@ def test_an_out_folder_that_cannot_be_written_is_refused_before_computing(tmp_pa
         assert "--out" in result.stderr
 
 
+@pytest.mark.slow  # the same handler as Ctrl-C, which tests/face/test_cli_hardening.py runs
 def test_sigterm_ends_a_compression_as_interrupted_with_its_files(tmp_path):
     """SIGTERM (a scheduler's kill, a closed terminal) is Ctrl-C: the study ends
     ``interrupted``, what was reached is written, the exit code is 130."""
