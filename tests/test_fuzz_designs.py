@@ -57,8 +57,11 @@ def test_a_thousand_generated_design_files(tmp_path_factory, design, study):
     _check(tmp_path_factory, design, study)
 
 
-def test_print_the_counts():
-    print("\ngenerated design files:", dict(COUNTS))  # shown with -s
+@pytest.fixture(scope="module", autouse=True)
+def _print_the_counts():
+    """Shown with ``-s`` once the module's generated files have run."""
+    yield
+    print("\ngenerated design files:", dict(COUNTS))
 
 
 @pytest.mark.parametrize("content, words", [

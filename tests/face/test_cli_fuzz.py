@@ -40,5 +40,8 @@ def test_generated_design_files_through_the_cli(tmp_path_factory, design):
         assert run.stderr.startswith("scaledskin: "), run.stderr  # a message, not a crash
 
 
-def test_print_the_counts():
-    print("\ncommand-line runs of generated design files:", dict(COUNTS))  # shown with -s
+@pytest.fixture(scope="module", autouse=True)
+def _print_the_counts():
+    """Shown with ``-s`` once the module's generated files have run."""
+    yield
+    print("\ncommand-line runs of generated design files:", dict(COUNTS))

@@ -122,24 +122,13 @@ def _states(result, n_dof: int) -> np.ndarray:
 
 def _begin(directory: Path) -> None:
     """Start a run's files in ``directory``: the previous run's summaries go first (so a
-    run stopped half way never leaves one beside this run's files), then every file they
-    listed and every file a study writes, then temporary files a killed run left."""
+    run stopped half way never leaves one beside this run's files), then every other file
+    a study writes (whatever the old summary listed is among them), then the temporary
+    files a killed run left. Files of other names are left alone."""
     directory.mkdir(parents=True, exist_ok=True)
-    listed: list[str] = []
-    for name in SUMMARIES:
-        summary = directory / name
-        if summary.is_file():
-            try:
-                data = json.loads(summary.read_text(encoding="utf-8"))
-                ours = data.get("software", {}).get("name") == "scaledskin"
-                listed += [str(f) for f in data.get("files", []) if ours]
-            except (OSError, ValueError, AttributeError, TypeError):
-                pass
-            summary.unlink()
-    # only names a study writes: a summary's list is never trusted beyond them
-    for name in [n for n in listed if n in STUDY_FILES] + list(STUDY_FILES):
+    for name in STUDY_FILES:  # the summaries first
         stale = directory / name
-        if stale.parent == directory and stale.is_file():
+        if stale.is_file():
             stale.unlink()
     for partial in directory.glob(".*.partial"):
         partial.unlink()
@@ -203,11 +192,6 @@ def _format(value: Any) -> str:
     return f"{float(value) + 0.0:.12g}"  # + 0.0: no "-0" in the tables
 
 
-def compression_columns(result: CompressionResult) -> dict[str, np.ndarray]:
-    """The columns of ``compression.csv`` (:meth:`CompressionResult.columns`)."""
-    return result.columns()
-
-
 def compression_summary(result: CompressionResult) -> dict[str, Any]:
     """The content of ``summary.json``."""
     membrane = result.design.membrane
@@ -263,7 +247,7 @@ def save_compression(result: CompressionResult, directory: str | Path,
 
     directory = Path(directory)
     _begin(directory)
-    columns = compression_columns(result)
+    columns = result.columns()
     written = [write_csv(directory / "compression.csv", columns),
                write_csv(directory / "contacts.csv", contact_columns(result)),
                write_npz(directory / "states.npz",
@@ -318,11 +302,6 @@ def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
     return {n: np.array(v, dtype=object) for n, v in zip(names, columns, strict=True)}
 
 
-def landscape_columns(result: LandscapeResult) -> dict[str, np.ndarray]:
-    """The columns of ``landscape.csv`` (:meth:`LandscapeResult.columns`)."""
-    return result.columns()
-
-
 def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
     """The content of ``modes.json``."""
     return {
@@ -360,7 +339,7 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
 
     directory = Path(directory)
     _begin(directory)
-    columns = landscape_columns(result)
+    columns = result.columns()
     written = [write_csv(directory / "landscape.csv", columns),
                write_npz(directory / "states.npz",
                          {"states": _states(result, result.model.n_dof + 1), **columns})]

@@ -177,7 +177,7 @@ SPIKE_CLIP = 3.0
 
 
 def _curvature_axes(ax, profile: dict, hinges: dict, color, label: str, sign: float,
-                    units: str, spikes: bool = True) -> float:
+                    spikes: bool = True) -> float:
     """One mode's curvature: the smeared profile over the gaps (body rotations over their
     pitch) and (``spikes``) the free stretches; returns the largest magnitude drawn."""
     x, kappa = profile["x"], sign * profile["kappa"]
@@ -203,7 +203,7 @@ def curvature_figure(profile: dict, hinges: dict, end_shortening: float,
     """Membrane curvature against position: the smeared curvature at each gap, for scaled
     strips, and each free stretch of beams (bonded stretches are rigid)."""
     fig, ax = new_figure((6.5, 3.5))
-    scale = _curvature_axes(ax, profile, hinges, "C0", "membrane", 1.0, units)
+    scale = _curvature_axes(ax, profile, hinges, "C0", "membrane", 1.0)
     _curvature_labels(ax, units, scale, bool(len(hinges["x"])))
     ax.set_title(rf"curvature at $\delta_L$ = {end_shortening:.3g} {plain(units)}")
     ax.legend(fontsize=8)
@@ -245,7 +245,7 @@ def curvature_profiles_figure(results: dict[str, CompressionResult], end_shorten
         bow = np.sign(result.mid_deflection[index]) or 1.0
         scale = max(scale, _curvature_axes(
             ax, result.curvature_at(end_shortening), result.hinge_curvatures_at(end_shortening),
-            f"C{k % 10}", label, -bow, units, spikes=False))
+            f"C{k % 10}", label, -bow, spikes=False))
     _curvature_labels(ax, units, scale, None)
     ax.set_ylabel(rf"curvature of the bow $-\kappa\,\mathrm{{sign}}(y_{{mid}})$ "
                   f"(1/{plain(units)})")

@@ -16,7 +16,9 @@ import os
 import signal
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from contextlib import nullcontext
 from pathlib import Path
+from queue import Empty
 
 import numpy as np
 
@@ -90,9 +92,7 @@ def run_study(name: str, out: Path, bond: dict | None = None,
     with ``tolerances``) and write its files into ``out``: one worker's job. Each design
     computed is reported on the worker's queue (:func:`_worker_start`), if it has one."""
     queue = _QUEUE.get("queue")
-    if queue is None:
-        return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
-    with reporting(lambda: queue.put(name)):
+    with nullcontext() if queue is None else reporting(lambda: queue.put(name)):
         return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
 
 
@@ -165,9 +165,9 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         1 + sum(DESIGNS[n] for n in names if n not in BARE_FIGURES) if calibrated else 0)
     done = 0
 
-    def report(note: str, count: int = 1) -> None:
+    def report(note: str) -> None:
         nonlocal done
-        done += count
+        done += 1
         if progress is not None:
             progress(done, total, note)
 
@@ -201,8 +201,12 @@ def reproduce(out: str | Path, only: list[str] | None = None,
                     bonded[name] = future.result()
                 else:
                     rigid[name] = future.result()
-        while not queue.empty():
-            report(queue.get())
+        # the last reports may still be in the queue's pipe (empty() can say so too early)
+        while done < total:
+            try:
+                report(queue.get(timeout=1.0))
+            except Empty:
+                break
     for name in names:
         if name in BARE_FIGURES and calibrated:
             bonded[name] = rigid[name]

@@ -301,10 +301,10 @@ def _penetrations(verts: np.ndarray, poly: np.ndarray):
     own = _inward_normals(verts)
     adjacent = np.stack((own[inside], np.roll(own, 1, axis=0)[inside]))  # (2, k, 2)
     scores = np.einsum("aik,jk->aij", adjacent, n)  # (2, k, edges)
-    which = np.where(scores[1] < scores[0], 1, 0)  # the own edge facing edge j the most
     facing = scores.min(axis=0)  # (k, edges); -1: facing
-    u = np.take_along_axis(adjacent.transpose(1, 0, 2)[:, :, None, :],
-                           which[:, None, :, None], axis=1)[:, 0]  # (k, edges, 2)
+    # the normal of the own edge that faces edge j the most, (k, edges, 2)
+    u = np.where((scores[1] < scores[0])[..., None], adjacent[1][:, None, :],
+                 adjacent[0][:, None, :])
     turn = -u[..., 1] * n[None, :, 0] + u[..., 0] * n[None, :, 1]  # (J u) . n
     rows = np.arange(len(inside))
     best = facing.argmin(axis=1)

@@ -22,7 +22,7 @@ from ..solve.newton import SolverSettings
 from ..solve.path import PathResult, follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
-from .arguments import ROUNDOFF, check_max_seconds, number_argument
+from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .fast_newton import CompiledNewton
 from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
 from .size import check_size
@@ -313,9 +313,8 @@ def check_arguments(design: Design, to: float, steps: int, max_seconds: float | 
             f"end shortening `to` = {to:g} is {to / length:.3g} of the membrane length; below "
             f"{ROUNDOFF:g} L_m it is lost to round-off in the node positions: give a larger "
             "`to` (or lengths in smaller units)", "to")
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
-        raise StudyArgumentError(f"`steps` = {steps!r} must be a whole number, at least 1",
-                                 "steps")
+    steps = steps_argument(steps, 1)
     check_max_seconds(max_seconds)
-    check_size(design, int(steps) + 1, allow_large)
+    if not allow_large:  # the estimate only decides a refusal
+        check_size(design, steps + 1)
     return to

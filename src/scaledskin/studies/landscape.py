@@ -35,7 +35,7 @@ from ..solve.newton import SolverSettings, newton
 from ..solve.path import follow_path
 from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
-from .arguments import ROUNDOFF, check_max_seconds, number_argument
+from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .compression import CompressionResult, compress, compression_problem, data_frame
 from .observables import classify_mode, limit_values
 from .size import check_size
@@ -407,7 +407,8 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
     end_shortening_star : float
         ``delta_L / L_m`` held during the probe (1e-9 to 0.5).
     steps : int
-        Probe steps across the whole sweep (split over the two directions), at least 8.
+        Probe steps across the whole sweep (split over the two directions), at least 2 (the
+        command line asks for 8).
     reach : float
         The sweep runs from the start mode I ``delta_T0`` to ``-reach delta_T0`` and out to
         ``reach delta_T0``.
@@ -438,11 +439,10 @@ def check_arguments(design: Design, end_shortening_star: float, steps: int,
             f"end_shortening_star = {end_shortening_star!r} must lie in [{ROUNDOFF:g}, 0.5): "
             "a shortening of L_m / 2 or more folds the strip flat, and one below "
             f"{ROUNDOFF:g} L_m is lost to round-off", "end_shortening_star")
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 2:
-        raise StudyArgumentError(f"`steps` = {steps!r} must be a whole number, at least 2 "
-                                 "(the probe's sweep across and outward)", "steps")
+    steps = steps_argument(steps, 2, " (the probe's sweep across and outward)")
     check_max_seconds(max_seconds)
-    check_size(design, _compression_steps(star) + int(steps) + 1, allow_large)
+    if not allow_large:  # the estimate only decides a refusal
+        check_size(design, _compression_steps(star) + steps + 1)
     return star
 
 
