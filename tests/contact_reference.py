@@ -1,5 +1,6 @@
 """The numpy reference of the compiled contact kernel: contact summed over every pair of
-rigid bodies with the per-pair functions of :mod:`scaledskin.model.contact` (the code the
+contact bodies (``model.contact_bodies``: the rigid bodies, then the clamp jaws) with the
+per-pair functions of :mod:`scaledskin.model.contact` (the code the
 model used before :mod:`scaledskin.model.contact_kernel`; the kernel's tests compare with it).
 
 
@@ -27,7 +28,7 @@ __all__ = ["BodyContact", "contact_energy", "contact_terms"]
 
 def _candidates(model: Model, q: np.ndarray):
     """Broad phase: the current polygons of every body, and the pairs whose boxes overlap."""
-    current = [polygons_at(q[body.dofs], body.polygons) for body in model.rigid_bodies]
+    current = [polygons_at(q[body.dofs], body.polygons) for body in model.contact_bodies]
     verts = [np.concatenate(polys) for polys in current]
     boxes = np.array([np.concatenate([v.min(axis=0), v.max(axis=0)]) for v in verts])
     overlap = bounding_boxes_overlap(boxes[:, None], boxes[None, :])
@@ -53,7 +54,7 @@ def contact_terms(model: Model, q: np.ndarray, gradient: np.ndarray,
     energy : float, force length
     contacts : tuple of :class:`BodyContact`
     """
-    bodies = model.rigid_bodies
+    bodies = model.contact_bodies
     if len(bodies) < 2:
         return 0.0, ()
     current, pairs = _candidates(model, q)
@@ -76,7 +77,7 @@ def contact_terms(model: Model, q: np.ndarray, gradient: np.ndarray,
 
 def contact_energy(model: Model, q: np.ndarray) -> float:
     """Contact energy at ``q``, force length (no derivatives)."""
-    bodies = model.rigid_bodies
+    bodies = model.contact_bodies
     if len(bodies) < 2:
         return 0.0
     current, pairs = _candidates(model, q)

@@ -224,7 +224,7 @@ def test_non_positive_regularization_is_refused(top):
 def test_body_boxes_bound_the_current_polygons(top):
     cs = ck.ContactSet.from_model(top)
     q = top.q_ref + np.random.default_rng(1).normal(0.0, 0.1, top.n_dof)
-    for box, body in zip(cs.boxes(q), top.rigid_bodies, strict=True):
+    for box, body in zip(cs.boxes(q), top.contact_bodies, strict=True):  # jaws included
         verts = np.concatenate(polygons_at(q[body.dofs], body.polygons))  # reference map
         np.testing.assert_allclose(box, [*verts.min(axis=0), *verts.max(axis=0)], rtol=1e-15)
 

@@ -56,3 +56,36 @@ def test_mesh_convergence_is_second_order():
     # slope of log(error) against log(element length): the expected rate is 2
     slopes = [np.polyfit(np.log(LENGTH / counts), np.log(c), 1)[0] for c in errors.T]
     np.testing.assert_allclose(slopes, 2.0, atol=0.3)
+
+
+def test_force_controlled_probe_snaps_at_the_exact_limit_force():
+    # the buckled strip (delta_L = 0.1 L_m, mode I bowed to +y) under a dead transverse
+    # force at its mid-point, pushed toward -y (arc length's force control, a dead load on
+    # the probe's ghost): along the exact elastica's symmetric branch |F_T| grows to the
+    # C-to-S bifurcation, where the antisymmetric branch (whose |F_T| only falls from there)
+    # takes over, so the largest force the strip resists is the bifurcation's F_T; past it
+    # the strip snaps through to the mirrored side
+    from scaledskin.solve.newton import SolverSettings
+    from scaledskin.solve.path import follow_path
+    from scaledskin.studies.landscape import probe_problem
+
+    delta = 0.1 * LENGTH
+    exact = elastica.bifurcation_point(E, AREA, SECOND, LENGTH, delta, sign=1)
+    assert exact.mid_displacement > 0  # on the side of the start mode
+    start = scaledskin.compress(_strip(), to=delta, steps=20)
+    model = start.model
+    _, problem = probe_problem(model, delta, control="force")
+    y_mid = model.midpoint.position(start.states[-1])[1]
+    q0 = np.concatenate([start.states[-1], [y_mid, 0.0]])  # the ghost, then the load DOF
+    step = 1e-3  # 0.6 % of the limit force
+    targets = np.arange(0.0, 1.2 * exact.transverse_force, -step)
+    path = follow_path(problem, q0, targets, SolverSettings(max_cuts=5, max_iterations=20))
+    assert path.status == "converged"
+    heights = model.midpoint.heights(np.array([p.q[:model.n_dof] for p in path.points]))
+    flipped = np.flatnonzero(heights < 0)
+    assert len(flipped) > 0  # it snapped through
+    last_held, first_beyond = path.points[flipped[0] - 1].t, path.points[flipped[0]].t
+    # the snap lies within one load step of the exact limit force, to 1 %
+    assert first_beyond <= exact.transverse_force * (1 - 1e-2) + step
+    assert last_held >= exact.transverse_force * (1 + 1e-2)
+    assert path.bifurcations  # the follower records where the state jumped

@@ -12,7 +12,7 @@ import pytest
 
 import scaledskin
 from scaledskin.design import Bond
-from scaledskin.paper.designs import bare_strip, paper_experiment
+from scaledskin.paper.designs import NO_LIMITS, bare_strip, paper_experiment
 
 pytestmark = pytest.mark.validation
 
@@ -26,14 +26,30 @@ def bare():
 
 @pytest.fixture(scope="module")
 def extrados():
-    """Mode Ie: kappa* > 0 bows the strip toward +y, away from the top scales."""
-    return scaledskin.compress(paper_experiment(curvature_star=1e-4), to=6.0, steps=STEPS)
+    """Mode Ie: kappa* > 0 bows the strip toward +y, away from the top scales; the paper's
+    plain model (no limits: the linear membrane strained past 0.2 is not stopped)."""
+    return scaledskin.compress(paper_experiment(curvature_star=1e-4, limits=NO_LIMITS),
+                               to=6.0, steps=STEPS)
 
 
 @pytest.fixture(scope="module")
 def intrados():
-    """Mode Ii: kappa* < 0 bows the strip toward -y, the top scales on the concave side."""
-    return scaledskin.compress(paper_experiment(curvature_star=-1e-4), to=6.0, steps=STEPS)
+    """Mode Ii: kappa* < 0 bows the strip toward -y, the top scales on the concave side;
+    the paper's plain model."""
+    return scaledskin.compress(paper_experiment(curvature_star=-1e-4, limits=NO_LIMITS),
+                               to=6.0, steps=STEPS)
+
+
+def test_with_the_default_limits_mode_ii_locks_at_the_strain_limit():
+    # the plain model's Ii strains its free gaps past 0.2 at 2.05 mm (issue 19's audit of
+    # fig. 4c): with the default limits the compression ends there, jammed, the first
+    # state beyond the limit its last
+    result = scaledskin.compress(paper_experiment(curvature_star=-1e-4), to=6.0, steps=STEPS)
+    assert result.status == "jammed"
+    assert result.message.startswith("locked at delta_L* = ")
+    assert result.jam["limit"] == "membrane_strain" and result.jam["value"] > 0.2
+    assert result.membrane_strain[-1] > 0.2 >= result.membrane_strain[-2]
+    assert 1.5 < result.end_shortening[-1] < 2.5
 
 
 @pytest.fixture(scope="module")
@@ -106,9 +122,25 @@ def test_p3_contact_onsets_in_mode_ii(intrados):
     assert intrados.force[-1] > 10 * intrados.critical_force
 
 
-def test_p3_no_contact_ever_in_mode_ie(extrados):
-    assert extrados.n_contacts.max() == 0
-    assert extrados.first_contact_delta_L is None
+def test_p3_in_mode_ie_the_end_scales_meet_the_clamps_first(extrados):
+    """Paper: no contact in mode Ie. Its gaps open, but near the clamps the strip bends the
+    other way and turns each end scale into its clamp: the scale's outer corner,
+    ``t + t_m / 2`` above the membrane, meets the clamp's jaw when the free membrane of the
+    clamp gap has turned it by ``d (1 - eps) / (t + t_m / 2)`` (as two scales meet across a
+    gap, above; ``eps = F / EA``). Both end scales meet their jaws together (symmetry),
+    before any two scales touch."""
+    n = len(extrados.model.rigid_bodies)
+    on_jaws = [sum(c.bodies[1] >= n for c in cs) for cs in extrados.contacts]
+    between_scales = [sum(c.bodies[1] < n for c in cs) for cs in extrados.contacts]
+    first = int(np.flatnonzero(on_jaws)[0])
+    assert on_jaws[first] == 2 and not any(between_scales[:first + 1])
+    end = min(extrados.model.rigid_bodies, key=lambda b: b.s_range[0])
+    m = extrados.design.membrane
+    onset = 0.5 * (1 - extrados.force[first] / m.axial_stiffness) / (2.5 + m.thickness / 2)
+    turn = [q[end.dofs[2]] for q in extrados.states]  # the left clamp does not turn
+    print(f"P3 mode Ie: the end scales meet the clamps at {extrados.end_shortening[first]} mm, "
+          f"turned {turn[first]:.5f} rad against the geometry's {onset:.5f}")
+    assert turn[first - 1] < onset <= turn[first] * (1 + 1e-3)
 
 
 def _interior_hinges(result):
@@ -117,15 +149,19 @@ def _interior_hinges(result):
 
 
 def test_p4_curvature_uniform_in_ii_and_localised_in_ie(extrados, intrados):
-    """Paper fig. 4d: Ii near-uniform (an arc), Ie localised at the ends and the middle."""
+    """Paper fig. 4d: Ii near-uniform (an arc), Ie localised at the ends and the middle.
+    In Ie the end scales bear on the clamps' jaws (P3 above), so the middle gap bends
+    most; the clamp hinges still bend more than the other interior gaps."""
     ii, ie = _interior_hinges(intrados), _interior_hinges(extrados)
-    print(f"P4 interior hinge curvatures at 6 mm: Ii {np.round(ii, 4)}, Ie {np.round(ie, 4)}")
+    ends = extrados.hinge_curvatures_at(6.0)["kappa_smeared"][[0, -1]]
+    print(f"P4 interior hinge curvatures at 6 mm: Ii {np.round(ii, 4)}, Ie {np.round(ie, 4)}, "
+          f"Ie clamp hinges {np.round(ends, 4)}")
     assert np.all(ii > 0)  # one sign: an arc
     assert ii.max() / ii.min() < 2.0
     assert np.sign(ie.min()) != np.sign(ie.max())  # Ie bends back and forth
-    assert np.argmax(np.abs(ie)) == len(ie) // 2  # its largest bend is the middle gap
-    ends = extrados.hinge_curvatures_at(6.0)["kappa_smeared"][[0, -1]]
-    assert np.all(np.abs(ends) > np.abs(ie).max())  # and the ends bend more still
+    middle = len(ie) // 2
+    assert np.argmax(np.abs(ie)) == middle  # its largest bend is the middle gap
+    assert np.all(np.abs(ends) > np.abs(np.delete(ie, middle)).max())  # then the ends
 
 
 def test_curvature_profile_covers_the_free_membrane(intrados):

@@ -280,6 +280,13 @@ class Limits(_Frozen):
     membrane_strain: _Limit = 0.2
     bond_stress_star: _Limit = 0.2
 
+    @field_validator("membrane_strain", "bond_stress_star", mode="before")
+    @classmethod
+    def _null_is_off(cls, value):
+        """``null`` is a limit switched off: JSON (a study's summary) has no spelling for
+        infinity, and writes ``inf`` as ``null``."""
+        return math.inf if value is None else value
+
 
 class Classification(_Frozen):
     """How a landscape names and judges its modes (the two constants that decide verdicts).

@@ -355,7 +355,7 @@ def test_landscape_whose_probe_jams_writes_its_files_and_exits_0(tmp_path):
     assert summary["jammed"] is True and summary["status"] == status
     jam = summary["jam"]
     assert jam["limit"] == "membrane_strain" and jam["value"] > 0.004
-    assert set(jam) == {"limit", "value", "delta_T_star", "F_T_star", "U_star"}
+    assert set(jam) == {"limit", "value", "reason", "delta_T_star", "F_T_star", "U_star"}
     _, rows = read_csv(out / "landscape.csv")
     assert rows and all(len(row) == 5 for row in rows)
     assert (out / "landscape.png").read_bytes()[:8] == PNG_MAGIC

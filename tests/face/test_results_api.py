@@ -19,7 +19,9 @@ def intrados():
     design = scaledskin.load_design(ROOT / "examples" / "paper_experiment.toml")
     design = design.model_copy(update={"imperfection": scaledskin.Imperfection(
         curvature_star=-1e-4)})
-    return scaledskin.compress(design, to=3.0, steps=30)  # contacts from 0.6 mm
+    # contacts from 0.6 mm; the membrane strain passes its limit (0.2) at 2.05 mm, where
+    # the default limits end the compression jammed
+    return scaledskin.compress(design, to=2.0, steps=20)
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +34,7 @@ def test_a_repr_is_one_short_line(intrados, bare_landscape):
     for result in (intrados, bare_landscape):
         text = repr(result)
         assert len(text) < 300 and "\n" not in text
-    assert "converged, 31 states" in repr(intrados) and "mode Ii" in repr(intrados)
+    assert "converged, 21 states" in repr(intrados) and "mode Ii" in repr(intrados)
     assert "II -0.000 unstable" in repr(bare_landscape)
 
 

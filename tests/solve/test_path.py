@@ -107,7 +107,8 @@ REACHED = TARGETS[:6]  # 0, 0.2, ..., 1.0
 
 
 def test_no_equilibrium_ends_diverged_with_the_states_kept():
-    settings = SolverSettings(max_cuts=4)
+    # the plain follower (no arc length): its cut count is the test
+    settings = SolverSettings(max_cuts=4, continuation=False)
     result = follow_path(_no_equilibrium_beyond_one(), np.zeros(2), TARGETS, settings)
     assert result.status is Status.DIVERGED
     assert [p.t for p in result.points] == pytest.approx(list(REACHED), abs=1e-12)

@@ -44,32 +44,51 @@ def test_a_mode_whose_checks_disagree_says_so():
     assert Mode.from_dict(split.to_dict()) == split
 
 
-@pytest.fixture(scope="module")
-def stalled():
+def _ten_close_scales(limits=None):
     # ten scales on the bottom face with 0.1 mm gaps (issue 11): the gaps close at once and
-    # the 1.1 mm of free membrane is squeezed to nothing; before, 87 rows piled up at one
-    # delta_L and F_cr read -5.8
-    design = scaledskin.design_from_dict({
-        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
-        "scales": [{"face": "bottom", "count": 10, "thickness": 2.5, "gap": 0.1,
-                    "contact_modulus": 3000.0}]})
-    return scaledskin.compress(design, to=3.0, steps=6)  # the stall comes at 1.09 mm
+    # the 1.1 mm of free membrane is squeezed; before issue 17 the path stalled at 1.09 mm
+    # ("diverged", 87 rows piled up at one delta_L, F_cr read -5.8)
+    data = {"membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+            "scales": [{"face": "bottom", "count": 10, "thickness": 2.5, "gap": 0.1,
+                        "contact_modulus": 3000.0}]}
+    if limits:
+        data["limits"] = limits
+    return scaledskin.design_from_dict(data)
 
 
-def test_a_stalled_compression_ends_with_a_clear_status(stalled):
-    assert stalled.status is Status.DIVERGED
-    assert "stalled" in stalled.message
-    # no two states at one delta_L: no sub-step shorter than SHORTEST_STEP of the nominal
-    # step (0.5 mm); before, 87 rows piled up at delta_L = 1.088
-    from scaledskin.solve.path import SHORTEST_STEP
-
-    assert np.diff(stalled.end_shortening).min() >= SHORTEST_STEP * 0.5
+@pytest.fixture(scope="module")
+def locked():
+    return scaledskin.compress(_ten_close_scales(), to=3.0, steps=6)
 
 
-def test_a_stalled_compression_has_no_critical_force_and_warns_of_its_strain(stalled):
-    assert stalled.critical_force is None  # the gaps close before any buckling knee
-    assert stalled.membrane_strain.max() > 0.5  # the free gaps carry nearly all of E A
-    assert "membrane strain passes limits.membrane_strain = 0.2" in stalled.warnings[0]
+def test_a_locked_compression_ends_jammed_at_the_strain_limit(locked):
+    # the eleven 0.1 mm gaps can shorten by 1.1 mm at most: the free membrane carries the
+    # load, and its strain passes the default limit (0.2) long before
+    assert locked.status is Status.JAMMED
+    assert locked.message.startswith("locked at delta_L* = ")
+    assert "membrane strain" in locked.message
+    assert locked.jam["limit"] == "membrane_strain"
+    assert locked.membrane_strain[-1] > 0.2 >= locked.membrane_strain[-2]
+    assert locked.end_shortening[-1] < 1.1  # before every gap could have closed
+    assert "membrane strain passes limits.membrane_strain = 0.2" in locked.warnings[0]
+
+
+def test_without_limits_the_validity_guard_ends_it():
+    # the paper's plain model (every limit off) squeezes a gap element's chord toward zero:
+    # the guard that no setting switches off (a chord below CRUSHED_CHORD of its length)
+    # ends the study jammed, naming the crushed element, where it used to stall in Newton
+    from scaledskin.studies.observables import CRUSHED_CHORD
+
+    off = {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}
+    result = scaledskin.compress(_ten_close_scales(off), to=3.0, steps=6)
+    assert result.status is Status.JAMMED
+    assert result.jam["limit"] == "crushed_chord"
+    assert result.jam["value"] < CRUSHED_CHORD
+    assert "crushed" in result.message
+    ratios = [result.model.beams.min_chord_ratio(q) for q in result.states]
+    assert ratios[-1] < CRUSHED_CHORD <= min(ratios[:-1])
+    # the end shortening it got to is bounded by the free membrane's length (1.1 mm)
+    assert result.end_shortening[-1] < 1.1
 
 
 def test_a_compression_within_the_limits_has_no_warning():

@@ -193,7 +193,12 @@ _ALLOW_LARGE = click.option(
 
 @main.command("compress")
 @click.argument("design_file", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--to", "to", type=float, required=True, help="final end shortening delta_L")
+@click.option("--to", "to", type=float, required=True,
+              help="final end shortening delta_L (with --control force: the final load)")
+@click.option("--control", type=click.Choice(["displacement", "force"]),
+              default="displacement", show_default=True,
+              help="prescribe the end shortening, or a dead compressive load on the moving "
+              "clamp (its limit points passed by arc length, snap-through reported)")
 @click.option("--steps", type=click.IntRange(min=1), default=100, show_default=True,
               help="number of equal steps (each cut adaptively when needed)")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
@@ -203,23 +208,24 @@ _ALLOW_LARGE = click.option(
 @_MAX_SECONDS
 @_ALLOW_LARGE
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def compress_command(design_file: Path, to: float, steps: int, out: Path,
+def compress_command(design_file: Path, to: float, control: str, steps: int, out: Path,
                      profile_at: float | None, max_seconds: float | None, allow_large: bool,
                      quiet: bool) -> None:
-    """Compress DESIGN_FILE (TOML) by end shortening from 0 to --to."""
+    """Compress DESIGN_FILE (TOML) by end shortening (or a dead load) from 0 to --to."""
     try:
         design = load_design(design_file)
     except DesignError as exc:
         _fail(str(exc))
-    if profile_at is not None and not 0 <= profile_at <= to:
+    if profile_at is not None and control == "displacement" and not 0 <= profile_at <= to:
         _fail(f"--profile-at {profile_at:g} lies outside the run (0 to --to {to:g})")
-    _check(lambda: check_compression(design, to, steps, max_seconds, allow_large))
+    _check(lambda: check_compression(design, to, steps, max_seconds, allow_large, control))
     _out_folder(out)
     with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
         result = _run_study(
             "compression", out,
             lambda: compress(design, to=to, steps=steps, max_seconds=max_seconds,
-                             allow_large=allow_large, progress=_advance(bar)),
+                             allow_large=allow_large, progress=_advance(bar),
+                             control=control),
             profile_at=profile_at)
     f_cr, first = result.critical_force, result.first_contact_delta_L
     reached = (f"{len(result.end_shortening)} states to delta_L = "
@@ -277,11 +283,14 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
               default=Path("results"), show_default=True, help="directory for figures and report")
 @click.option("--only", multiple=True, help="run only this study (repeatable), e.g. fig2b")
 @click.option("--rigid-only", is_flag=True,
-              help="only the paper's rigid bond, not the calibrated compliant bond too")
+              help="only the rigid bond with the default limits (neither the calibrated "
+              "compliant bond nor the plain model)")
+@click.option("--no-plain", "no_plain", is_flag=True,
+              help="not the plain model too (the rigid bond with every limit off)")
 @click.option("--tolerance", "tolerance", multiple=True, metavar="NAME=VALUE",
               help="an agreement tolerance of the report (repeatable), e.g. P2=0.1")
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
+def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_plain: bool,
                       tolerance: tuple[str, ...], quiet: bool) -> None:
     """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
     from .reproduce import STUDIES, reproduce
@@ -316,7 +325,8 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
                 bar.update(done - bar.n)
 
             report = reproduce(out, list(only) or None, calibrated=not rigid_only,
-                               tolerances=overrides or None, progress=advance)
+                               tolerances=overrides or None, progress=advance,
+                               plain=not (rigid_only or no_plain))
     except OutputBusy as exc:
         _fail(f"--out {exc}")
     except OSError as exc:
@@ -328,6 +338,8 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool,
                + ("" if calibrated is None else
                   f"; calibrated bond (E_b = {report.bond['modulus']:g}, fitted to P2): "
                   f"{calibrated}/{n}")
+               + ("" if report.plain is None else
+                  f"; rigid bond, no limits: {report.plain_agreed}/{n}")
                + f"; report: {out / 'report.md'}")
 
 

@@ -198,7 +198,7 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
     return {
         "software": {"name": "scaledskin", "version": __version__},
         "design": result.design.to_dict(),
-        "study": {"kind": "compression", "to": result.requested_to,
+        "study": {"kind": "compression", "to": result.requested_to, "control": result.control,
                   "steps": result.requested_steps, "settings": vars(result.settings)},
         "status": str(result.status),
         "message": result.message,
@@ -209,6 +209,7 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
         "converged_states": len(result.end_shortening),
         "step_cuts": result.cuts,
         "bifurcations_delta_L": list(result.bifurcations),
+        "folds": list(result.folds),
         "first_contact_delta_L": result.first_contact_delta_L,
         "all_closed_delta_L": result.all_closed_delta_L,
         "mode": result.mode,
@@ -271,22 +272,31 @@ def save_compression(result: CompressionResult, directory: str | Path,
     return directory
 
 
-def scale_numbers(model) -> dict[tuple[int, int], tuple[str, int]]:
+def scale_numbers(model) -> dict[tuple[int, int], tuple[str, int | str]]:
     """``(body, polygon)`` to ``(face, number)``: each scale's face and its number on that
-    face, 1 at the left clamp (the numbering of the design's scales, left to right)."""
+    face, 1 at the left clamp (the numbering of the design's scales, left to right); a clamp
+    jaw (``model.jaws``, after the rigid bodies in ``model.contact_bodies``) is named
+    ``"clamp_left"`` or ``"clamp_right"`` instead of a number."""
     on_face: dict[str, list[tuple[float, int, int]]] = {"top": [], "bottom": []}
     for b, body in enumerate(model.rigid_bodies):
         for p, poly in enumerate(body.polygons):
             face = "top" if float(np.mean(poly[:, 1])) > 0.0 else "bottom"
             on_face[face].append((float(body.s_range[0]), b, p))
-    return {(b, p): (face, k + 1) for face, scales in on_face.items()
-            for k, (_, b, p) in enumerate(sorted(scales))}
+    numbers: dict[tuple[int, int], tuple[str, int | str]] = {
+        (b, p): (face, k + 1) for face, scales in on_face.items()
+        for k, (_, b, p) in enumerate(sorted(scales))}
+    first_jaw = len(model.rigid_bodies)
+    for j, jaw in enumerate(model.jaws):
+        side = "clamp_left" if jaw.s_range[0] == 0.0 else "clamp_right"
+        numbers[(first_jaw + j, 0)] = (jaw.faces[0], side)
+    return numbers
 
 
 def contact_columns(result: CompressionResult) -> dict[str, np.ndarray]:
     """``contacts.csv``: one row per penetrating vertex per state; ``body_a``, ``body_b``
-    index the model's rigid bodies, ``face``, ``scale_a``, ``scale_b`` name the scales as
-    the design numbers them (1 at the left clamp, on each face)."""
+    index the model's contact bodies (the rigid bodies, then the clamp jaws), ``face``,
+    ``scale_a``, ``scale_b`` name the scales as the design numbers them (1 at the left
+    clamp, on each face), or ``clamp_left`` / ``clamp_right`` for a clamp's jaw."""
     numbers = scale_numbers(result.model)
     rows = []
     for k, contacts in enumerate(result.contacts):
@@ -317,6 +327,7 @@ def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
         "reached_mirror": result.reached_mirror,
         "mode_ii": result.mode_ii_verdict,
         "bifurcations": [{"delta_T_star": b} for b in result.bifurcations],
+        "folds": list(result.folds),
         "modes": [m.to_dict() for m in result.modes],
     }
 
@@ -393,6 +404,10 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
     if "states" not in arrays:
         raise ValueError(f"{directory / 'states.npz'}: holds no states")
     model = build_model(design)
+    if summary["study"].get("control") == "force":  # the load DOF follows the model's
+        from ..studies.compression import force_problem
+
+        model = force_problem(model)[0]
     states = tuple(arrays.pop("states"))
     n = model.n_dof
     if any(len(q) not in (n, n + 1) for q in states):
@@ -412,7 +427,9 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
             membrane_strain=arrays["membrane_strain"], status=status, message=message,
             cuts=int(summary.get("step_cuts", 0)),
             bifurcations=tuple(summary.get("bifurcations_delta_L", ())),
+            folds=tuple(summary.get("folds", ())),
             requested_to=float(study["to"]), requested_steps=int(study["steps"]),
+            control=study.get("control", "displacement"),
             settings=settings, version=version)
     return LandscapeResult(
         design=design, model=model,
@@ -425,4 +442,5 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
         jammed=bool(summary["jammed"]), status=status, message=message,
         U0=float("nan") if summary["U0"] is None else float(summary["U0"]),
         settings=settings, version=version, start=None, jam=summary.get("jam"),
-        reached_mirror=bool(summary.get("reached_mirror", True)))
+        reached_mirror=bool(summary.get("reached_mirror", True)),
+        folds=tuple(summary.get("folds", ())))

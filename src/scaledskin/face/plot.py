@@ -119,9 +119,13 @@ def compression_curves_figure(results: dict[str, CompressionResult],
 # --- shapes -----------------------------------------------------------------------------------
 
 def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=None):
-    """Draw the membrane centre line, the scales and the contact points of one state."""
+    """Draw the membrane centre line, the scales, the clamp jaws (grey) and the contact
+    points of one state."""
     line = model.node_positions(q)
     ax.plot(line[:, 0], line[:, 1], "-", color=color, lw=1.5, label=label)
+    for jaw in model.jaws:
+        verts = q[jaw.dofs[:2]] + jaw.polygons[0] @ rotation(q[jaw.dofs[2]]).T
+        ax.add_patch(Polygon(verts, closed=True, fc="0.6", ec="0.3", lw=0.5, alpha=0.25))
     for body in model.rigid_bodies:
         centre = q[body.dofs[:2]]
         turn = rotation(q[body.dofs[2]])

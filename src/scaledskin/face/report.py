@@ -14,19 +14,27 @@ __all__ = ["Report", "write_report"]
 @dataclass(frozen=True)
 class Report:
     """The findings of the paper's model (rigid bond) and, when run, of the calibrated
-    bond (``bond``: its table), in report order, one per finding key each."""
+    bond (``bond``: its table) and of the plain model (the rigid bond with every limit
+    off), in report order, one per finding key each."""
 
     rigid: list[Finding]
     calibrated: list[Finding] | None = None
     bond: dict | None = None
     #: the tolerances the findings were judged with (name to value)
     tolerances: dict | None = None
+    #: the rigid bond with every limit off: exactly the paper's model
+    plain: list[Finding] | None = None
 
     @property
     def agreed(self) -> tuple[int, int | None]:
-        """Findings agreed by each model (None: not run)."""
+        """Findings agreed by the rigid and the calibrated bond (None: not run)."""
         return (sum(f.agreed for f in self.rigid),
                 None if self.calibrated is None else sum(f.agreed for f in self.calibrated))
+
+    @property
+    def plain_agreed(self) -> int | None:
+        """Findings agreed by the plain model (None: not run)."""
+        return None if self.plain is None else sum(f.agreed for f in self.plain)
 
 
 def _cell(text: str) -> str:
@@ -60,31 +68,36 @@ def write_report(out: Path, report: Report) -> Path:
         f"- **rigid bond** (the paper's model: the membrane under each scale is rigid): "
         f"{rigid}/{n} findings agreed",
     ]
-    if report.calibrated is None:
-        lines += ["", "| # | what | paper | scaledskin | verdict | reason |",
-                  "|---|---|---|---|---|---|"]
-        for f in report.rigid:
-            cells = (f.key, f.what, f.paper, f.tool, "agreed" if f.agreed else "differs",
-                     f.reason)
-            lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
-    else:
+    if report.calibrated is not None:
         modulus = report.bond["modulus"] if report.bond else float("nan")
-        lines += [
+        lines.append(
             f"- **calibrated bond** (a compliant layer, modulus E_b = {modulus:g} MPa, "
             f"fitted to P2's F_cr ratio of 3 alone; files in `calibrated_bond/`): "
-            f"{calibrated}/{n} findings agreed",
-            "",
-            "| # | what | paper | rigid bond | verdict | calibrated bond | verdict | reason "
-            "(rigid bond) |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        by_key = {f.key: f for f in report.calibrated}
-        for f in report.rigid:
-            g = by_key.get(f.key)
-            cells = (f.key, f.what, f.paper, f.tool, "agreed" if f.agreed else "differs",
-                     g.tool if g else "-",
-                     ("agreed" if g.agreed else "differs") if g else "-", f.reason)
-            lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+            f"{calibrated}/{n} findings agreed")
+    if report.plain is not None:
+        lines.append(
+            f"- **rigid bond, no limits** (exactly the paper's model: linear elastic, no "
+            f"bound on membrane strain or bond stress, so nothing jams; files in "
+            f"`no_limits/`): {report.plain_agreed}/{n} findings agreed")
+    alone = report.calibrated is None and report.plain is None
+    columns = [("scaledskin" if alone else "rigid bond", report.rigid)]
+    if report.calibrated is not None:
+        columns.append(("calibrated bond", report.calibrated))
+    if report.plain is not None:
+        columns.append(("rigid bond, no limits", report.plain))
+    header = ["#", "what", "paper"]
+    for title, _ in columns:
+        header += [title, "verdict"]
+    header.append("reason" if len(columns) == 1 else "reason (rigid bond)")
+    lines += ["", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    tables = [{f.key: f for f in findings} for _, findings in columns]
+    for f in report.rigid:
+        cells = [f.key, f.what, f.paper]
+        for table in tables:
+            g = table.get(f.key)
+            cells += ([g.tool, "agreed" if g.agreed else "differs"] if g else ["-", "-"])
+        cells.append(f.reason)
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     if report.tolerances:
         from ..paper.tolerances import TOLERANCES
 

@@ -23,6 +23,7 @@ from queue import Empty
 import numpy as np
 
 from ..paper.calibration import calibrated_bond
+from ..paper.designs import NO_LIMITS
 from ..paper.figures import BARE_FIGURES, DESIGNS, CompressionPanel, Figure, reporting
 from ..paper.figures import FIGURES as STUDIES
 from ..paper.findings import Finding
@@ -87,13 +88,15 @@ def write_compression_panel(panel: CompressionPanel, out: Path) -> list[Path]:
 
 
 def run_study(name: str, out: Path, bond: dict | None = None,
-              tolerances: dict | None = None) -> list[Finding]:
-    """Compute the study ``name`` (with ``bond`` on every scaled design, the findings judged
-    with ``tolerances``) and write its files into ``out``: one worker's job. Each design
-    computed is reported on the worker's queue (:func:`_worker_start`), if it has one."""
+              tolerances: dict | None = None, limits: dict | None = None) -> list[Finding]:
+    """Compute the study ``name`` (with ``bond`` and ``limits`` on every scaled design, the
+    findings judged with ``tolerances``) and write its files into ``out``: one worker's
+    job. Each design computed is reported on the worker's queue (:func:`_worker_start`), if
+    it has one."""
     queue = _QUEUE.get("queue")
     with nullcontext() if queue is None else reporting(lambda: queue.put(name)):
-        return write_figure(STUDIES[name](bond=bond, tolerances=tolerances), out)
+        return write_figure(STUDIES[name](bond=bond, tolerances=tolerances, limits=limits),
+                            out)
 
 
 #: the worker's end of the progress queue (set by :func:`_worker_start`)
@@ -111,14 +114,18 @@ def _worker_start(parent: int, queue=None) -> None:
 
 #: the folder of the calibrated bond's files, under the output directory
 CALIBRATED = "calibrated_bond"
+#: the folder of the plain model's files (rigid bond, every limit off)
+PLAIN = "no_limits"
 
 
 def reproduce(out: str | Path, only: list[str] | None = None,
               progress: Callable[[int, int, str], None] | None = None,
               workers: int = max(1, os.cpu_count() or 1),
-              calibrated: bool = True, tolerances: dict | None = None) -> Report:
+              calibrated: bool = True, tolerances: dict | None = None,
+              plain: bool = True) -> Report:
     """Run the paper's studies (all, or those named in ``only``) into ``out``, with the
-    rigid bond and (``calibrated``) with the calibrated one.
+    rigid bond, (``calibrated``) with the calibrated one, and (``plain``) with the rigid
+    bond and every limit off (the paper's plain model, files in ``out/no_limits``).
 
     Parameters
     ----------
@@ -133,6 +140,10 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         Worker processes at most.
     calibrated : bool
         Also run the calibrated-bond model (where a selected figure has scales).
+    plain : bool
+        Also run the paper's plain model: the rigid bond with every limit off
+        (:data:`~scaledskin.paper.designs.NO_LIMITS`), where a selected figure has
+        scales.
     tolerances : dict, optional
         Overrides of :data:`scaledskin.paper.tolerances.TOLERANCES` (name to value).
 
@@ -155,14 +166,17 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     names = [name for name in STUDIES if not only or name in only]
     # a bond changes nothing in a bare figure: no calibration for those alone
     calibrated = calibrated and any(name not in BARE_FIGURES for name in names)
+    plain = plain and any(name not in BARE_FIGURES for name in names)
     rigid: dict[str, list[Finding]] = {}
     bonded: dict[str, list[Finding]] = {}
+    unlimited: dict[str, list[Finding]] = {}
     bond = None
     # each study is a pure function of its designs: run them side by side, one per core;
     # the worker writes its own files, so its results (models, states) never need pickling
     # each worker watches this process and exits when it dies (SIGKILL included)
-    total = sum(DESIGNS[n] for n in names) + (
-        1 + sum(DESIGNS[n] for n in names if n not in BARE_FIGURES) if calibrated else 0)
+    scaled = sum(DESIGNS[n] for n in names if n not in BARE_FIGURES)
+    total = (sum(DESIGNS[n] for n in names) + (1 + scaled if calibrated else 0)
+             + (scaled if plain else 0))
     done = 0
 
     def report(note: str) -> None:
@@ -178,6 +192,11 @@ def reproduce(out: str | Path, only: list[str] | None = None,
                              initializer=_worker_start, initargs=(os.getpid(), queue)) as pool:
         futures = {pool.submit(run_study, name, out, None, tolerances): (name, False)
                    for name in names}
+        if plain:
+            for name in names:
+                if name not in BARE_FIGURES:  # a limit changes nothing without scales
+                    futures[pool.submit(run_study, name, out / PLAIN, None, tolerances,
+                                        NO_LIMITS)] = (name, "plain")
         if calibrated:
             futures[pool.submit(calibrated_bond)] = ("calibration", None)
         pending = set(futures)
@@ -197,6 +216,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
                                             tolerances)
                         futures[extra] = (other, True)
                         pending.add(extra)
+                elif kind == "plain":
+                    unlimited[name] = future.result()
                 elif kind:
                     bonded[name] = future.result()
                 else:
@@ -208,10 +229,10 @@ def reproduce(out: str | Path, only: list[str] | None = None,
             except Empty:
                 break
     for name in names:
-        if name in BARE_FIGURES and calibrated:
-            bonded[name] = rigid[name]
+        if name in BARE_FIGURES:  # no scales: the bond and the limits change nothing
+            bonded[name] = unlimited[name] = rigid[name]
     report = Report([f for name in names for f in rigid[name]],
                     [f for name in names for f in bonded[name]] if calibrated else None, bond,
-                    used)
+                    used, [f for name in names for f in unlimited[name]] if plain else None)
     write_report(out, report)
     return report

@@ -6,6 +6,10 @@ position of its reference point and its rotation increment. The two clamps are b
 with all DOFs prescribed. A segment's end node is tied to its body by the rigid-body map
 ``node = (X, Y) + R(Theta) o0``, ``theta = Theta``; for a clamp ``o0 = 0``. DOFs are
 numbered along the membrane, so the beam part of the tangent is banded.
+
+Clamp jaws: on each face that carries scales, each clamp has a jaw, a rigid rectangle that
+rides on the clamp's (prescribed) DOFs and takes part in contact as a scale does
+(:func:`clamp_jaws`), so that an end scale turning into its clamp bears on it.
 """
 
 from __future__ import annotations
@@ -20,21 +24,30 @@ import numpy as np
 from ..design import Design
 from .beam import BeamSet
 from .bond import BondSet, layer_stiffness
+from .contact import clip_polygon, polygon_area
 from .contact_element import ContactElements
 from .geometry import arc_points, rotation
-from .layout import ScalePlacement, bonded_regions, free_segments, placements
+from .layout import (
+    MIN_FREE_FRACTION,
+    ScalePlacement,
+    bonded_regions,
+    free_segments,
+    placements,
+)
 from .rigid import place, place_points
 from .tangent import LayoutCache
 
-__all__ = ["Body", "MembranePoint", "Model", "build_model", "mesh_size"]
+__all__ = ["Body", "MembranePoint", "Model", "build_model", "clamp_jaws", "mesh_size"]
 
 
 @dataclass(frozen=True)
 class Body:
-    """A rigid body (bonded region with its scales) or a clamp.
+    """A rigid body (bonded region with its scales), a clamp, or a clamp's jaw.
 
     ``polygons`` are the scales' reference vertices relative to ``reference_point``, each
-    (4, 2) and counter-clockwise; ``scale_lengths`` their lengths ``L`` (length units).
+    (4, 2) and counter-clockwise; ``scale_lengths`` their lengths ``L`` (length units). A
+    clamp has no polygons; a jaw (:func:`clamp_jaws`) is a clamp body with one polygon, on
+    the clamp's DOFs.
     """
 
     dofs: np.ndarray
@@ -79,7 +92,8 @@ class Model:
     ``elements`` are the element sets of the potential (:mod:`.element`): the beams, the
     compliant bonds when the design has them, the probe spring once a study adds it
     (:func:`.probe.with_probe`); ``contact`` the contact between rigid bodies (None with
-    fewer than two); ``layouts`` the band layouts of the tangent (:mod:`.tangent`).
+    fewer than two); ``layouts`` the band layouts of the tangent (:mod:`.tangent`);
+    ``jaws`` the clamp jaws (:func:`clamp_jaws`, none for a bare strip).
     """
 
     design: Design
@@ -96,6 +110,7 @@ class Model:
     layouts: LayoutCache = field(repr=False)
     element_s: np.ndarray | None = None  # (n_e, 2) reference arc length of element ends
     probe_dof: int | None = None
+    jaws: tuple[Body, ...] = ()
 
     @cached_property
     def _node_maps(self) -> tuple[np.ndarray, np.ndarray]:
@@ -133,6 +148,12 @@ class Model:
     def rigid_bodies(self) -> tuple[Body, ...]:
         """The bonded regions (not the clamps)."""
         return tuple(b for b in self.bodies if not b.is_clamp)
+
+    @property
+    def contact_bodies(self) -> tuple[Body, ...]:
+        """The bodies that touch: :attr:`rigid_bodies`, then the clamp :attr:`jaws` (so a
+        rigid body's index is the same in both). Contact records index this tuple."""
+        return self.rigid_bodies + self.jaws
 
     @property
     def curvature(self) -> float:
@@ -196,6 +217,109 @@ def _make_body(numbering, design, s0, s1, scales, is_clamp) -> Body:
     return Body(numbering.take(), reference, (s0, s1), polygons,
                 tuple(s.length for s in scales), tuple(s.contact_modulus for s in scales),
                 is_clamp, edges, faces=tuple(sorted({s.face for s in scales})))
+
+
+def clamp_jaws(design: Design, left: Body, right: Body,
+               bodies: tuple[Body, ...]) -> tuple[Body, ...]:
+    """The clamps' jaws: on each face that carries scales, one rigid rectangle per clamp.
+
+    A jaw rides on its clamp's DOFs (prescribed: the left clamp fixed, the right one driven)
+    and lies beyond the membrane's end, in the clamp's frame (the reference tangent there,
+    x outward from the membrane's end): across the membrane from its face (y = +-t_m / 2)
+    by ``t + d``, ``t`` the tallest scale on that face and ``d`` the end gap (the free
+    membrane between the clamp and that face's end scale, the one nearest the clamp), and
+    outward by the end scale's length ``L``.
+
+    Why these sizes: the end scale's outer corner is ``t`` above its bonded edge, which the
+    free membrane of length ``d`` lifts by at most ``d`` (unless it stretches), so the
+    corner of an end scale turning into its clamp meets the jaw's side, never rides over
+    its top (a jaw only ``t`` tall is passed over by a lifted end scale). The jaw takes
+    the end scale's length and contact modulus, so the contact law (in which the
+    penetrated body's ``L`` sets the force scale and the regularisation) meets the jaw as
+    it would a neighbouring scale of the end scale's size. At rest the end scale lies its
+    gap from the jaw; where a strongly curved reference strip already leans a scale past
+    the clamp, the jaw starts beyond it (:func:`_clear_face`).
+
+    Parameters
+    ----------
+    design : Design
+    left, right : Body, the two clamps (no polygons)
+    bodies : tuple of Body, the rigid bodies (their scales' reference polygons)
+
+    Returns
+    -------
+    tuple of Body, ordered left clamp then right, bottom face then top; empty without
+    scales. Each has one polygon and ``is_clamp`` True.
+    """
+    scales = placements(design)
+    jaws = []
+    for clamp, outward in ((left, -1.0), (right, 1.0)):
+        for face in ("bottom", "top"):
+            on_face = [s for s in scales if s.face == face]
+            if on_face:
+                jaws.append(_jaw(design, clamp, outward, on_face, bodies))
+    return tuple(jaws)
+
+
+def _jaw(design: Design, clamp: Body, outward: float, on_face: list[ScalePlacement],
+         bodies: tuple[Body, ...]) -> Body:
+    """One jaw (:func:`clamp_jaws`) of ``clamp`` on the face of the scales ``on_face``;
+    ``outward`` -1 at the left clamp, +1 at the right."""
+    membrane = design.membrane
+    end = (min(on_face, key=lambda s: s.x0) if outward < 0 else
+           max(on_face, key=lambda s: s.x1))
+    s_end = clamp.s_range[0]
+    end_gap = end.x0 if outward < 0 else membrane.length - end.x1
+    height = max(s.thickness for s in on_face) + end_gap
+    angle = arc_points(np.array([s_end]), membrane.length,
+                       design.imperfection.curvature_star / membrane.length)[2][0]
+    half_t = 0.5 * membrane.thickness
+    band = (half_t, half_t + height) if end.face == "top" else (-half_t - height, -half_t)
+    frame = rotation(-angle)  # world offsets to the clamp's frame
+    others = [(body.reference_point + poly - clamp.reference_point) @ frame.T
+              for body in bodies for poly in body.polygons]
+    face = _clear_face(others, band, outward, end.length,
+                       MIN_FREE_FRACTION * membrane.length)
+    x0 = face if outward > 0 else face - end.length
+    local = np.array([[x0, band[0]], [x0 + end.length, band[0]],
+                      [x0 + end.length, band[1]], [x0, band[1]]])  # counter-clockwise
+    return dataclasses.replace(clamp, polygons=(local @ rotation(angle).T,),
+                               scale_lengths=(end.length,),
+                               contact_moduli=(end.contact_modulus,), faces=(end.face,))
+
+
+def _clear_face(polygons: list[np.ndarray], band: tuple[float, float], outward: float,
+                length: float, margin: float) -> float:
+    """Where a jaw's inner face sits, x in the clamp's frame (length): 0, the membrane's
+    end, unless a scale already reaches into the jaw's rectangle at rest (a reference strip
+    curved enough to lean its end scale past the clamp); then just beyond every such scale.
+
+    Parameters
+    ----------
+    polygons : list of (4, 2) arrays, the scales' reference vertices in the clamp's frame
+    band : (y0, y1), the jaw's extent across the membrane, length
+    outward : float, -1 (the jaw at x <= face) or +1 (at x >= face)
+    length : float, the jaw's extent outward, length
+    margin : float, the gap left to a scale the jaw is moved past, length
+    """
+    face = 0.0
+    for _ in range(len(polygons) + 1):  # each pass moves the jaw past at least one scale
+        lo, hi = sorted((face, face + outward * length))
+        region = np.array([[lo, band[0]], [hi, band[0]], [hi, band[1]], [lo, band[1]]])
+        reach = [np.max(outward * cut[:, 0]) for cut in
+                 (clip_polygon(poly, region) for poly in polygons
+                  if _boxes_meet(poly, lo, hi, band))
+                 if polygon_area(cut) > 0.0]
+        if not reach:
+            return face
+        face = outward * (max(reach) + margin)
+    return face
+
+
+def _boxes_meet(poly: np.ndarray, lo: float, hi: float, band: tuple[float, float]) -> bool:
+    """Whether the box of ``poly`` (n, 2) meets the rectangle ``[lo, hi] x band``."""
+    return bool(poly[:, 0].min() < hi and poly[:, 0].max() > lo
+                and poly[:, 1].min() < band[1] and poly[:, 1].max() > band[0])
 
 
 def mesh_size(design: Design) -> tuple[int, int, int]:
@@ -331,6 +455,7 @@ def _finish(design, numbering, bodies, elements, points, bonds=None) -> Model:
     sets = (beams,) if bonds is None else (beams, bonds)
     fixed = np.concatenate([bodies[0].dofs, bodies[-1].dofs])
     free = np.setdiff1d(np.arange(n_dof), fixed)
+    rigid = tuple(b for b in bodies if not b.is_clamp)
     model = Model(
         design=design, n_dof=n_dof, q_ref=q_ref, is_rotation=np.array(numbering.rotation),
         elements=sets, node_points=tuple(points), bodies=tuple(bodies),
@@ -338,8 +463,9 @@ def _finish(design, numbering, bodies, elements, points, bonds=None) -> Model:
         midpoint=_midpoint(design, bodies, points),
         layouts=LayoutCache(free, n_dof, [s.dofs for s in sets]),
         element_s=np.array([[a.s, b.s] for a, b in elements]), contact=None,
+        jaws=clamp_jaws(design, bodies[0], bodies[-1], rigid),
     )
-    if len(model.rigid_bodies) >= 2:
+    if len(model.contact_bodies) >= 2:
         model = dataclasses.replace(model, contact=ContactElements.from_model(model))
     return model
 

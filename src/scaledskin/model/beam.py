@@ -247,6 +247,15 @@ class BeamSet:
         chord), compiled: the membrane-strain limit is checked at every probe state."""
         return float(_max_strain(q, self.dofs, self.offsets, self.l0)) if len(self.dofs) else 0.0
 
+    def min_chord_ratio(self, q: np.ndarray) -> float:
+        """The smallest ratio ``l / l0`` of an element's current chord to its length
+        (1 for no element): near 0, an element crushed flat."""
+        if not len(self.dofs):
+            return 1.0
+        ends = self.coordinates(q)
+        chords = np.hypot(ends[:, 3] - ends[:, 0], ends[:, 4] - ends[:, 1])
+        return float(np.min(chords / self.l0))
+
     def coordinates(self, q: np.ndarray) -> np.ndarray:
         """Element end coordinates (n_e, 6) ``[x1, y1, th1, x2, y2, th2]`` through the map."""
         out = np.empty((len(self.dofs), 6))

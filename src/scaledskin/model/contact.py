@@ -131,8 +131,9 @@ class ContactRecord(NamedTuple):
 
 
 class BodyContact(NamedTuple):
-    """One penetrating vertex between rigid bodies ``bodies = (a, b)`` (indices into
-    ``model.rigid_bodies``, left to right), with the narrow phase's record."""
+    """One penetrating vertex between bodies ``bodies = (a, b)`` (indices into
+    ``model.contact_bodies``: the rigid bodies left to right, then the clamp jaws), with
+    the narrow phase's record."""
 
     bodies: tuple[int, int]
     record: ContactRecord

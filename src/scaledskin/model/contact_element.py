@@ -1,4 +1,5 @@
-"""Scale-to-scale contact as an element set whose elements are pairs of touching bodies.
+"""Scale-to-scale (and scale-to-clamp-jaw) contact as an element set whose elements are
+pairs of touching bodies (``model.contact_bodies``).
 
 The broad phase (:func:`.contact_kernel.candidate_pairs`, sort and sweep over the bodies'
 boxes) finds the candidate pairs of rigid bodies at the current state; the compiled narrow
@@ -34,7 +35,8 @@ class ContactTerms(NamedTuple):
 
 @dataclass(frozen=True, eq=False)
 class ContactElements:
-    """The contact of a model's rigid bodies (``packed``: the kernel's arrays and law)."""
+    """The contact of a model's rigid bodies and clamp jaws (``packed``: the kernel's
+    arrays and law)."""
 
     packed: ContactSet
     kind: str = "contact"

@@ -8,8 +8,9 @@ summed over every candidate pair of bodies (the numpy reference, ``tests/contact
 the same penetrating vertices, penetrated edges, regularised law, energies,
 gradients, exact Hessians and contact records, in the same order, equal up to round-off.
 
-Packed data (built once per model, :func:`pack_bodies`; ``n_b`` rigid bodies, clamps
-excluded, in ``model.rigid_bodies`` order, and ``n_p`` polygons)
+Packed data (built once per model, :func:`pack_bodies`; ``n_b`` bodies in
+``model.contact_bodies`` order, the rigid bodies then the clamp jaws, bare clamps excluded,
+and ``n_p`` polygons)
 
 - ``body_dofs`` (n_b, 3) int64: global DOF indices of ``(X, Y, Theta)`` of each body;
 - ``poly_ref`` (n_p, 4, 2) float64: reference vertices of every scale (counter-clockwise,
@@ -85,7 +86,8 @@ __all__ = [
 INT_COLUMNS = ("pair", "body_a", "body_b", "poly_a", "poly_b", "into_b", "vertex", "edge",
                "count")
 """Columns of the integer record table: pair index ``k``, the two bodies (indices into
-``model.rigid_bodies``), the polygons' indices within their bodies, 1 where a vertex of a is
+``model.contact_bodies``: a jaw, last there, is always ``body_b``), the polygons' indices
+within their bodies, 1 where a vertex of a is
 inside b, the penetrating vertex, the penetrated edge (vertices ``edge``, ``edge + 1``) and
 the number of penetrating vertices of that polygon pair (1 sharp, 2 flat, >= 3 deep; 0 for
 the one record of a crossing, :func:`_crossing`)."""
@@ -457,12 +459,12 @@ def contact_terms_kernel(q, body_dofs, poly_ref, poly_length, body_first_poly, b
 
 
 def pack_bodies(bodies: Sequence[Body]):
-    """Packed arrays of the module docstring from rigid bodies (clamps excluded).
+    """Packed arrays of the module docstring from the bodies that touch.
 
     Parameters
     ----------
-    bodies : sequence of :class:`.assembly.Body`, e.g. ``model.rigid_bodies``; every polygon
-        must have 4 vertices
+    bodies : sequence of :class:`.assembly.Body`, e.g. ``model.contact_bodies`` (a jaw packs
+        as any body: its DOFs are its clamp's); every polygon must have 4 vertices
 
     Returns
     -------
@@ -508,7 +510,7 @@ class ContactTable(NamedTuple):
 
     @property
     def bodies(self) -> np.ndarray:
-        """(m, 2) the two bodies ``(a, b)``, indices into ``model.rigid_bodies``."""
+        """(m, 2) the two bodies ``(a, b)``, indices into ``model.contact_bodies``."""
         return self.ints[:, 1:3]
 
     @property
@@ -600,11 +602,12 @@ class ContactSet:
 
     @classmethod
     def from_model(cls, model: Model) -> ContactSet:
-        """Pack ``model.rigid_bodies`` with the design's width and contact law."""
+        """Pack ``model.contact_bodies`` (scales and clamp jaws) with the design's width
+        and contact law."""
         law = model.design.contact
         if not law.regularization > 0.0:
             raise ValueError(f"regularization must be > 0 (got {law.regularization})")
-        return cls(*pack_bodies(model.rigid_bodies), width=float(model.design.membrane.width),
+        return cls(*pack_bodies(model.contact_bodies), width=float(model.design.membrane.width),
                    c1=float(law.c1), c2=float(law.c2),
                    regularization=float(law.regularization))
 

@@ -27,9 +27,9 @@ class Evaluation:
     """The potential at one state.
 
     ``energy`` = ``membrane_energy`` (beams and bonds) + ``contact_energy`` +
-    ``probe_energy`` (force length); ``gradient`` (n_dof,); ``tangent`` the free-free
-    Hessian (:class:`~.tangent.BandedTangent`, or None); ``contacts`` the penetrating
-    vertices.
+    ``probe_energy`` (the probe spring and any dead load's potential; force length);
+    ``gradient`` (n_dof,); ``tangent`` the free-free Hessian
+    (:class:`~.tangent.BandedTangent`, or None); ``contacts`` the penetrating vertices.
     """
 
     energy: float
@@ -83,7 +83,7 @@ def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True) -> Evaluati
     u_m = u_p = 0.0
     for element_set in model.elements:
         u = _add(element_set, q, layout.position, gradient, band)
-        if element_set.kind == "probe":
+        if element_set.kind in ("probe", "load"):  # the study's, not the strip's
             u_p += u
         else:
             u_m += u

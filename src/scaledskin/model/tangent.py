@@ -129,10 +129,10 @@ class LayoutCache:
         """The layout for the fixed elements plus the (k, 6) DOF maps in ``extra``."""
         if extra is None or len(extra) == 0:
             return self.base
-        natural_kd = max(self.base.kd, _span(self.base.position, extra))
         key = np.ascontiguousarray(extra).tobytes()
         found = self._cache.get(key)
-        if found is None:
+        if found is None:  # the spans only on a miss: a hit costs the key alone
+            natural_kd = max(self.base.kd, _span(self.base.position, extra))
             position, order = _rcm(self.free, self.n_dof, self.fixed_maps + [extra])
             kd = max(_span(position, d) for d in self.fixed_maps + [extra])
             found = (TangentLayout(position, order, kd) if kd < natural_kd

@@ -5,10 +5,14 @@ from __future__ import annotations
 
 from ..design import Design, design_from_dict
 
-__all__ = ["PAPER_MEMBRANE", "bare_strip", "normalised", "normalised_design", "paper_experiment"]
+__all__ = ["NO_LIMITS", "PAPER_MEMBRANE", "bare_strip", "normalised", "normalised_design",
+           "paper_experiment"]
 
 PAPER_MEMBRANE = {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}
 CONTACT_MODULUS = 3000.0
+#: every limit of :class:`~scaledskin.design.Limits` off: exactly the paper's model (linear
+#: elastic, no bound on strain or bond stress), the report's third column
+NO_LIMITS = {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}
 
 
 def bare_strip(curvature_star: float = 1e-4) -> Design:
@@ -17,13 +21,15 @@ def bare_strip(curvature_star: float = 1e-4) -> Design:
                              "imperfection": {"curvature_star": curvature_star}})
 
 
-def _bonded(data: dict, bond: dict | None) -> dict:
-    """The design mapping with a compliant ``[bond]`` table, or the paper's rigid bond."""
-    return data if bond is None else {**data, "bond": dict(bond)}
+def _bonded(data: dict, bond: dict | None, limits: dict | None = None) -> dict:
+    """The design mapping with a compliant ``[bond]`` table, or the paper's rigid bond, and
+    ``[limits]`` where given (:data:`NO_LIMITS`: the paper's plain model)."""
+    data = data if bond is None else {**data, "bond": dict(bond)}
+    return data if limits is None else {**data, "limits": dict(limits)}
 
 
 def paper_experiment(curvature_star: float = 1e-4, face: str = "top",
-                     bond: dict | None = None) -> Design:
+                     bond: dict | None = None, limits: dict | None = None) -> Design:
     """Six scales t = 2.5, d = 0.5 mm (L = 7.75 mm), E_ct = 3 GPa, on one face (figure 4);
     ``bond``: a compliant bond's table (:class:`~scaledskin.design.Bond`), None: rigid."""
     return design_from_dict(_bonded({
@@ -32,13 +38,13 @@ def paper_experiment(curvature_star: float = 1e-4, face: str = "top",
         "scales": [{"face": face, "count": 6, "thickness": 2.5, "gap": 0.5,
                     "contact_modulus": CONTACT_MODULUS}],
         "imperfection": {"curvature_star": curvature_star},
-    }, bond))
+    }, bond, limits))
 
 
 def normalised(count: int, thickness_star: float, *, gap_star: float | None = None,
                length_star: float | None = None, face: str = "top",
                curvature_star: float = 1e-4, name: str | None = None,
-               bond: dict | None = None) -> Design:
+               bond: dict | None = None, limits: dict | None = None) -> Design:
     """A uniform design of the normalised studies on the paper's strip (t_m / L_m = 0.028,
     E_ct / E = 3000 / 4.5): ``t / L_m``, and ``d / L_m`` or ``L / L_m`` (the other follows
     from ``N_s L + (N_s + 1) d = L_m``)."""
@@ -51,7 +57,7 @@ def normalised(count: int, thickness_star: float, *, gap_star: float | None = No
         "scales": [{"face": face, "count": count, "thickness": thickness_star * length,
                     "gap": gap_star * length, "contact_modulus": CONTACT_MODULUS}],
         "imperfection": {"curvature_star": curvature_star},
-    }, bond))
+    }, bond, limits))
 
 
 #: the public name of :func:`normalised` (``scaledskin.normalised_design``)

@@ -199,7 +199,8 @@ def _mm(value: float | None) -> str:
     return "none" if value is None else f"{value:.3g}"
 
 
-def fig2b(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig2b(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figure 2b: force against end shortening of the bare strip (P1)."""
     design = bare_strip()
     result = _done(compress(design, to=0.2 * design.membrane.length, steps=100))
@@ -213,10 +214,12 @@ def fig2b(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                    saved=(Saved("fig2b_bare_compression", result),))
 
 
-def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig4(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figures 4c, 4d: the scaled strip in modes Ie and Ii (P2-P4)."""
     bare = _done(compress(bare_strip(), to=6.0, steps=120))
-    runs = {mode: _done(compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond),
+    runs = {mode: _done(compress(paper_experiment(curvature_star=sign * 1e-4, bond=bond,
+                                                  limits=limits),
                                  to=6.0, steps=120))
             for mode, sign in (("Ie", 1.0), ("Ii", -1.0))}
     f_ie, f_bare = runs["Ie"].critical_force, bare.critical_force
@@ -225,7 +228,7 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     first, closed = ii.first_contact_delta_L, ii.all_closed_delta_L
     tol = resolved(tolerances)
     onsets = (first is not None and closed is not None and abs(first - 1.2) < tol["P3_first"]
-              and abs(closed - 4.2) < tol["P3_closed"] and ie.n_contacts.max() == 0)
+              and abs(closed - 4.2) < tol["P3_closed"] and ie.n_scale_contacts.max() == 0)
     k_ii = ii.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
     k_ie = ie.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
     uniform = bool(np.all(k_ii > 0) and k_ii.max() / k_ii.min() < tol["P4"])
@@ -236,7 +239,7 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                 abs(ratio / 3 - 1) < tol["P2"], rigid),
         Finding("P3", "mode Ii first contact / all gaps closed (mm)", "1.2 / 4.2",
                 f"{_mm(first)} / {_mm(closed)}; Ie: "
-                f"{'no contact' if ie.n_contacts.max() == 0 else 'contact'}",
+                f"{'no contact' if ie.n_scale_contacts.max() == 0 else 'contact'}",
                 onsets, "the gaps close at a hinge rotation d/(t_m/2 + t); the rigid-link chain "
                 "reaches it earlier (docs/validation.md)"),
         Finding("P4", "curvature at delta_L = 6 mm", "Ii near-uniform, Ie localised",
@@ -251,7 +254,8 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                             {"mode Ie": ie, "mode Ii": ii}, curvature_at=6.0)))
 
 
-def fig5(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig5(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figure 5: the bare strip's landscape (P5, P6)."""
     panel = _landscapes("fig5", {"bare": bare_strip()}, "bare membrane")
     result = panel.results["bare"]
@@ -269,9 +273,11 @@ def fig5(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     ], panels=(panel,))
 
 
-def fig6(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig6(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
-    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, **PAPER_SIDE, bond=bond)
+    designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, **PAPER_SIDE, bond=bond,
+                                      limits=limits)
                for n in (3, 5, 6)}
     panel = _landscapes("fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
     results = panel.results
@@ -292,15 +298,16 @@ def fig6(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                             verdict.why)], panels=(panel,))
 
 
-def fig7(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig7(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
     t/L_m = 0.05, N_s varied (P8)."""
     a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05, **PAPER_SIDE,
-                                                   bond=bond)
+                                                   bond=bond, limits=limits)
                               for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
                     JAM_STEPS)
     b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01, **PAPER_SIDE,
-                                                   bond=bond)
+                                                   bond=bond, limits=limits)
                               for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05", JAM_STEPS)
     shown = "; ".join(_probe_outcome(label, r) for label, r in b.results.items())
     verdict = p8_jams_around_ie({int(label.split("=")[1]): r for label, r in b.results.items()},
@@ -310,12 +317,14 @@ def fig7(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                    panels=(a, b))
 
 
-def fig9(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig9(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figure 9: t/L_m = 0.04, d/L_m = 0.05, N_s = 3 on (a) one face each, (b) both (P9)."""
-    a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face, bond=bond)
+    a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face, bond=bond,
+                                               limits=limits)
                               for face in ("top", "bottom")}, "one face each")
     b = _landscapes("fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both",
-                                                 bond=bond)}, "both faces")
+                                                 bond=bond, limits=limits)}, "both faces")
     r = b.results["both"]
     verdict = p9_stable_mode_ii(r, resolved(tolerances))
     return _figure([Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3",
@@ -323,17 +332,18 @@ def fig9(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
                             verdict.agreed, verdict.why)], panels=(a, b))
 
 
-def fig10(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
+def fig10(bond: dict | None = None, tolerances: dict | None = None,
+          limits: dict | None = None) -> Figure:
     """Figure 10: both faces, (a) t varied, (b) d varied, (c) N_s varied (P10, P11)."""
     panels = (
         _landscapes("fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both",
-                                                     bond=bond)
+                                                     bond=bond, limits=limits)
                                for t in (0.02, 0.04, 0.06, 0.09)}, "both faces, d*=0.05"),
         _landscapes("fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both",
-                                                     bond=bond)
+                                                     bond=bond, limits=limits)
                                for d in (0.03, 0.05, 0.08)}, "both faces, t*=0.04"),
         _landscapes("fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both",
-                                                      bond=bond)
+                                                      bond=bond, limits=limits)
                                for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04"),
     )
     a, b, c = (panel.results for panel in panels)
@@ -354,9 +364,10 @@ def fig10(bond: dict | None = None, tolerances: dict | None = None) -> Figure:
     ], panels=panels)
 
 
-#: figure name to its computation, ``(bond=None, tolerances=None) -> Figure`` (``bond``: a
-#: compliant bond's table for every scaled design, None: the paper's rigid bond;
-#: ``tolerances``: overrides of :data:`.tolerances.TOLERANCES`)
+#: figure name to its computation, ``(bond=None, tolerances=None, limits=None) -> Figure``
+#: (``bond``: a compliant bond's table for every scaled design, None: the paper's rigid
+#: bond; ``tolerances``: overrides of :data:`.tolerances.TOLERANCES`; ``limits``: the
+#: ``[limits]`` of every scaled design, :data:`.designs.NO_LIMITS` for the plain model)
 FIGURES = {"fig2b": fig2b, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7,
            "fig9": fig9, "fig10": fig10}
 #: the figures whose designs have no scales: a bond changes nothing in them

@@ -59,6 +59,14 @@ class SolverSettings:
         fig. 9b mode II barrier is 1.39 or 1.71 at 120 probe steps depending on the
         design's contact modulus and the predictor, 1.71 with both at 480
         (docs/validation.md).
+    continuation : bool
+        Where a step still fails after ``arc_after_cuts`` cuts in a row, follow the path by
+        pseudo-arc-length continuation (:mod:`.arclength`) through the trouble (a fold,
+        a contact release that turns the path back) and return to steps in ``t`` past it;
+        ``False`` keeps the plain displacement-controlled follower, which ends
+        ``diverged`` there.
+    arc_after_cuts : int
+        Cuts in a row of one step before the follower turns to arc length.
     raise_on_failure : bool
         Raise :class:`~.status.StudyFailed` (carrying the result) instead of returning a
         result whose status is not ``converged``.
@@ -72,6 +80,8 @@ class SolverSettings:
     stability_check: bool = True
     max_solves_per_step: int = 200
     predictor: str = "parabola"
+    continuation: bool = True
+    arc_after_cuts: int = 3
     raise_on_failure: bool = False
 
     def __post_init__(self):

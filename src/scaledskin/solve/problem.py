@@ -38,6 +38,10 @@ class Problem:
     bias : callable, optional
         ``bias(q)``, a vector whose projection on an unstable eigenvector picks the side of
         a branch switch.
+    parameter_scale : float
+        Scale of the path parameter ``t`` (length for an end shortening or a probe
+        position): it weighs ``t`` against the scaled DOFs in the arc length of a
+        continuation (:mod:`.arclength`) and sets its difference step.
     compiled : optional
         An object whose ``newton(problem, q0, settings)`` runs the solve of
         :func:`.newton.newton` compiled whole and returns its result, or None to hand the
@@ -51,6 +55,7 @@ class Problem:
     scale: np.ndarray
     energy_scale: float
     bias: Callable | None = None
+    parameter_scale: float = 1.0
     compiled: object | None = None
 
     @cached_property

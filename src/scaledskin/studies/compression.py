@@ -8,7 +8,7 @@ converged state.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -17,6 +17,7 @@ from ..design import Design
 from ..model.assembly import Model, build_model
 from ..model.compiled import compiled_potential
 from ..model.energy import energy, evaluate
+from ..model.load import with_dead_load
 from ..solve.interrupt import time_budget
 from ..solve.newton import SolverSettings
 from ..solve.path import PathResult, follow_path
@@ -24,10 +25,23 @@ from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .fast_newton import CompiledNewton
-from .observables import classify_mode, closed_gaps, curvature_profile, hinge_curvatures
+from .observables import (
+    classify_mode,
+    closed_gaps,
+    curvature_profile,
+    describe_limit,
+    hinge_curvatures,
+    limit_crossed,
+    scale_contacts,
+)
 from .size import check_size
 
-__all__ = ["CompressionResult", "check_arguments", "compress", "critical_force", "data_frame"]
+__all__ = ["CONTROLS", "CompressionResult", "check_arguments", "compress", "critical_force",
+           "data_frame", "force_problem"]
+
+#: how a compression is driven: the end shortening (``to`` a length) or a dead compressive
+#: load on the driven clamp (``to`` a force)
+CONTROLS = ("displacement", "force")
 
 
 def _compiled(model: Model) -> CompiledNewton | None:
@@ -57,8 +71,38 @@ def compression_problem(model: Model) -> Problem:
         scale=model.dof_scale,
         energy_scale=model.energy_scale,
         bias=lambda q: imperfection,
+        parameter_scale=model.design.membrane.length,
         compiled=_compiled(model),
     )
+
+
+def force_problem(model: Model) -> tuple[Model, Problem]:
+    """The model under a dead compressive load ``t`` (force units) on the right clamp: its
+    x is freed (its y and rotation stay clamped) and loaded through a ghost load DOF
+    (:mod:`~scaledskin.model.load`), prescribed to ``t``. Returns the loaded model (one DOF
+    more) and its problem; the compiled Newton does not cover the load (Python Newton)."""
+    driven = model.driven_dof
+    free = np.sort(np.append(model.free_dofs, driven))
+    loaded = with_dead_load(model, driven, 1.0, free=free)  # V = P (x - x_ref)
+    load = loaded.n_dof - 1
+    imperfection = np.where(np.arange(loaded.n_dof) % 3 == 1, loaded.q_ref, 0.0)
+    fixed = np.setdiff1d(np.arange(loaded.n_dof), free)
+    # the load DOF's "reaction" is a displacement, not a force: it must not set the load
+    # level that residuals are judged against
+    scale = loaded.dof_scale.copy()
+    scale[load] = 0.0
+
+    def prescribe(q: np.ndarray, t: float) -> np.ndarray:
+        q = q.copy()
+        q[fixed] = loaded.q_ref[fixed]
+        q[load] = t
+        return q
+
+    return loaded, Problem(
+        evaluate=lambda q, with_hessian=True: evaluate(loaded, q, with_hessian),
+        energy=lambda q: energy(loaded, q), prescribe=prescribe, free=free, scale=scale,
+        energy_scale=loaded.energy_scale, bias=lambda q: imperfection,
+        parameter_scale=model.design.membrane.euler_load)
 
 
 def critical_force(end_shortening: np.ndarray, force: np.ndarray) -> float | None:
@@ -135,8 +179,17 @@ class CompressionResult:
     message: str = ""
     cuts: int = 0
     bifurcations: tuple[float, ...] = ()
+    #: the folds of the path (limit points in ``delta_L``, passed by arc length), each
+    #: ``{"delta_L", "F_L", "U", "snap"}`` at the fold
+    folds: tuple = ()
+    #: where the compression jammed (status ``jammed``): ``limit`` (the name of the
+    #: :class:`~scaledskin.design.Limits` crossed, or ``crushed_chord``, the validity
+    #: guard), its ``value``, and ``delta_L``, ``F_L`` of the first state beyond it
+    jam: dict | None = None
     requested_to: float = 0.0
     requested_steps: int = 0
+    #: ``"displacement"`` (the end shortening prescribed) or ``"force"`` (a dead load)
+    control: str = "displacement"
     settings: SolverSettings = SolverSettings()
     version: str = __version__
 
@@ -193,9 +246,16 @@ class CompressionResult:
         return self.force * m.length**2 / m.bending_stiffness
 
     @property
+    def n_scale_contacts(self) -> np.ndarray:
+        """Penetrating vertices between two scales at each state (``n_contacts`` counts a
+        scale bearing on a clamp jaw too)."""
+        return np.array([scale_contacts(self.model, c) for c in self.contacts], dtype=int)
+
+    @property
     def first_contact_delta_L(self) -> float | None:
-        """End shortening of the first state with a scale-to-scale contact (None: never)."""
-        touching = np.flatnonzero(self.n_contacts > 0)
+        """End shortening of the first state with a scale-to-scale contact (None: never;
+        a scale bearing on a clamp jaw does not count)."""
+        touching = np.flatnonzero(self.n_scale_contacts > 0)
         return float(self.end_shortening[touching[0]]) if len(touching) else None
 
     @property
@@ -232,14 +292,22 @@ class CompressionResult:
         return critical_force(self.end_shortening, self.force)
 
 
-def _result(design, model, path: PathResult, to, steps, settings) -> CompressionResult:
+def _result(design, model, path: PathResult, to, steps, settings,
+            crossed=None, control: str = "displacement") -> CompressionResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     mid0 = model.midpoint.position(model.q_ref)[1]
+    driven = model.driven_dof
+    if control == "force":  # the load is the parameter; the shortening is the clamp's move
+        shortening = np.array([model.q_ref[driven] - p.q[driven] for p in pts])
+        force = np.array([p.t for p in pts])
+    else:
+        shortening = np.array([p.t for p in pts])
+        force = np.array([-e.gradient[driven] for e in ev])
     return CompressionResult(
         design=design, model=model,
-        end_shortening=np.array([p.t for p in pts]),
-        force=np.array([-e.gradient[model.driven_dof] for e in ev]),
+        end_shortening=shortening,
+        force=force,
         energy=np.array([e.energy for e in ev]),
         membrane_energy=np.array([e.membrane_energy for e in ev]),
         contact_energy=np.array([e.contact_energy for e in ev]),
@@ -251,21 +319,79 @@ def _result(design, model, path: PathResult, to, steps, settings) -> Compression
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
         membrane_strain=np.array([model.beams.max_strain(p.q) for p in pts]),
         status=path.status, message=path.message, cuts=path.cuts,
-        bifurcations=path.bifurcations, requested_to=float(to), requested_steps=int(steps),
-        settings=settings,
+        bifurcations=path.bifurcations, folds=_folds(model, path, control),
+        jam=_jam(model, path, crossed, control),
+        requested_to=float(to), requested_steps=int(steps), settings=settings,
+        control=control,
     )
+
+
+def _jam(model, path: PathResult, crossed, control: str = "displacement") -> dict | None:
+    """The jam of a compression that ended ``jammed``: the limit crossed, its value, and
+    the first state beyond it."""
+    if path.status is not Status.JAMMED or not crossed or not path.points:
+        return None
+    last = path.points[-1]
+    name, value = crossed[0]
+    shortening, force = _shortening_force(model, last, control)
+    return {"limit": name, "value": float(value), "delta_L": shortening, "F_L": force}
+
+
+def _shortening_force(model, point, control: str) -> tuple[float, float]:
+    """``(delta_L, F_L)`` of one path state under either control."""
+    driven = model.driven_dof
+    if control == "force":
+        return float(model.q_ref[driven] - point.q[driven]), float(point.t)
+    return float(point.t), float(-point.evaluation.gradient[driven])
+
+
+def _jam_check(model, crossed: list):
+    """The path's stop test: ``jammed`` at the first state beyond a limit of the design
+    or the validity guard (:func:`~.observables.limit_crossed`), recorded in ``crossed``."""
+
+    def stop(point):
+        beyond = limit_crossed(model, point.q, point.evaluation)
+        if beyond is None:
+            return None
+        crossed.append(beyond)
+        return Status.JAMMED
+
+    return stop
+
+
+def _folds(model, path: PathResult, control: str = "displacement") -> tuple[dict, ...]:
+    """The path's folds as ``{"delta_L", "F_L", "U", "snap"}``, interpolated at each fold
+    from its three states (:class:`~scaledskin.solve.path.Fold`): under force control a
+    fold is a limit point of the load (snap-through when the path turns back for good)."""
+    snapped = {i - 1 for i in path.snaps}
+    out = []
+    for fold in path.folds:
+        around = [path.points[i] for i in range(fold.index - 1, fold.index + 2)]
+        if fold.index == 0 or fold.index + 1 >= len(path.points):
+            around, weights = [path.points[fold.index]], np.ones(1)
+        else:
+            weights = np.asarray(fold.weights)
+        pairs = np.array([_shortening_force(model, p, control) for p in around])
+        out.append({"delta_L": float(weights @ pairs[:, 0]),
+                    "F_L": float(weights @ pairs[:, 1]),
+                    "U": float(weights @ [p.evaluation.energy for p in around]),
+                    "snap": fold.index in snapped})
+    return tuple(out)
 
 
 def compress(design: Design, to: float, steps: int = 100,
              settings: SolverSettings | None = None, progress=None,
-             max_seconds: float | None = None, allow_large: bool = False) -> CompressionResult:
-    """Compress a design by end shortening from 0 to ``to`` in ``steps`` equal steps.
+             max_seconds: float | None = None, allow_large: bool = False,
+             control: str = "displacement") -> CompressionResult:
+    """Compress a design by end shortening (or a dead load) from 0 to ``to`` in ``steps``
+    equal steps.
 
     Parameters
     ----------
     design : Design
     to : float
-        Final end shortening ``delta_L``, length units (``1e-9 L_m`` to ``L_m``).
+        Final end shortening ``delta_L``, length units (``1e-9 L_m`` to ``L_m``); under
+        ``control="force"`` the final compressive load, force units (positive).
     steps : int
         Number of equal steps (each may be cut adaptively).
     settings : SolverSettings, optional
@@ -278,32 +404,60 @@ def compress(design: Design, to: float, steps: int = 100,
     allow_large : bool
         Run a study estimated beyond the size limits (:mod:`.size`) instead of raising
         :class:`~.size.StudyTooLarge`.
+    control : ``"displacement"`` or ``"force"``
+        What is prescribed: the end shortening, or a dead compressive load on the driven
+        clamp (:func:`force_problem`; its limit points are passed by arc length and
+        reported in ``folds``, a snap-through where the path turns back for good).
 
     Returns
     -------
     CompressionResult
     """
-    to = check_arguments(design, to, steps, max_seconds, allow_large)
+    to = check_arguments(design, to, steps, max_seconds, allow_large, control)
     settings = settings or SolverSettings()
     # gradual underflow to zero is never an error here
     with np.errstate(under="ignore"), time_budget(max_seconds):
         model = build_model(design)
+        if control == "force":
+            model, problem = force_problem(model)
+        else:
+            problem = compression_problem(model)
         targets = np.linspace(0.0, to, int(steps) + 1)
         tick = (lambda k: progress(k, int(steps))) if progress is not None else None
-        path = follow_path(compression_problem(model), model.q_ref, targets, settings, tick)
-    result = _result(design, model, path, to, steps, settings)
+        crossed: list = []
+        path = follow_path(problem, model.q_ref, targets, settings, tick,
+                           stop=_jam_check(model, crossed))
+        if path.status is Status.JAMMED and crossed:
+            name, value = crossed[0]
+            shortening, _ = _shortening_force(model, path.points[-1], control)
+            path = replace(path, message=f"locked at delta_L* = "
+                           f"{shortening / design.membrane.length:.4g}: "
+                           f"{describe_limit(name, value)}")
+    result = _result(design, model, path, to, steps, settings, crossed, control)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result
 
 
 def check_arguments(design: Design, to: float, steps: int, max_seconds: float | None = None,
-                    allow_large: bool = False) -> float:
+                    allow_large: bool = False, control: str = "displacement") -> float:
     """Check the arguments of :func:`compress` (and the study's size) without running it:
     raise :class:`StudyArgumentError` (or :class:`~.size.StudyTooLarge`) naming the one at
     fault; return ``to`` as a float."""
     length = design.membrane.length
+    if control not in CONTROLS:
+        raise StudyArgumentError(f"control = {control!r}: choose one of "
+                                 f"{', '.join(CONTROLS)}", "control")
     to = number_argument(to, "to")
+    if control == "force":
+        if not (np.isfinite(to) and to > 0):
+            raise StudyArgumentError(f"the final load `to` = {to!r} must be a positive "
+                                     "number (force units, compressive)", "to")
+        steps = steps_argument(steps, 1)
+        check_max_seconds(max_seconds)
+        if not allow_large:
+            check_size(design, steps + 1)
+        return to
     if not (np.isfinite(to) and 0 < to < length):
         raise StudyArgumentError(
             f"end shortening `to` = {to!r} must be a positive number below the membrane "

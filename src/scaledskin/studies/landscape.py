@@ -28,6 +28,7 @@ from .._version import __version__
 from ..design import Classification, Contact, Design, Limits
 from ..model.assembly import Model
 from ..model.energy import evaluate
+from ..model.load import with_dead_load
 from ..model.probe import with_probe
 from ..solve import linalg
 from ..solve.interrupt import exempt_from_budget, stop_reason, time_budget
@@ -37,7 +38,7 @@ from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .compression import CompressionResult, compress, compression_problem, data_frame
-from .observables import classify_mode, limit_values
+from .observables import classify_mode, describe_limit, limit_crossed
 from .size import check_size
 
 __all__ = ["LandscapeResult", "Mode", "check_arguments", "landscape"]
@@ -51,20 +52,37 @@ MODE_CHUNK = 2
 PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
-def probe_problem(model: Model, end_shortening: float) -> tuple[Model, Problem]:
+def probe_problem(model: Model, end_shortening: float,
+                  control: str = "displacement") -> tuple[Model, Problem]:
     """The compressed model with the mid-point probe spring (:mod:`~scaledskin.model.probe`)
-    and its problem: DOF ``model.n_dof`` is the probe's ghost, prescribed to ``t``."""
+    and its problem: DOF ``model.n_dof`` is the probe's ghost, prescribed to ``t``.
+
+    ``control="force"``: the ghost is free and carries a dead transverse load ``t`` (force
+    units, along +y; :mod:`~scaledskin.model.load`) on a second ghost DOF, so the path is
+    the strip under a prescribed transverse force, whose limit points (the largest force
+    the strip resists before it snaps through) arc length passes."""
     membrane = model.design.membrane
     probed = with_probe(model, PROBE_STIFFNESS * membrane.axial_stiffness / membrane.length)
-    base = compression_problem(probed)
     ghost = probed.probe_dof
+    if control == "force":
+        free = np.sort(np.append(probed.free_dofs, ghost))
+        probed = with_dead_load(probed, ghost, -1.0, free=free)  # V = -F (p - p_ref)
+    base = compression_problem(probed)
+    load = probed.n_dof - 1
 
     def prescribe(q_ext: np.ndarray, t: float) -> np.ndarray:
         q_ext = base.prescribe(q_ext, end_shortening)
-        q_ext[ghost] = t
+        q_ext[load if control == "force" else ghost] = t
         return q_ext
 
-    return probed, replace(base, prescribe=prescribe, bias=None)
+    scale = base.scale
+    if control == "force":  # the load DOF's "reaction" is a displacement: no load level
+        scale = scale.copy()
+        scale[load] = 0.0
+    return probed, replace(base, prescribe=prescribe, bias=None, scale=scale,
+                           parameter_scale=(membrane.bending_stiffness / membrane.length**2
+                                            if control == "force" else
+                                            base.parameter_scale))
 
 
 @dataclass(frozen=True)
@@ -118,10 +136,13 @@ class Mode:
 
 @dataclass(frozen=True, repr=False)
 class LandscapeResult:
-    """The probe path (sorted by ``delta_T*``), its modes, bifurcations and verdicts.
+    """The probe path, its modes, bifurcations, folds and verdicts.
 
-    ``branch`` says which sweep reached each probe state: 1 the sweep across, from the
-    start mode I toward and past its mirror image, 0 the sweep outward, beyond the start.
+    The arrays follow the path as a parametric curve: from the far end of the sweep
+    outward back to the start mode I, then across toward and past its mirror image. Where
+    the path has folds (it turns back in ``delta_T*``, passed by arc length) it is not a
+    function of ``delta_T*``, and the arrays are not sorted by it. ``branch`` says which
+    sweep reached each probe state: 1 the sweep across, 0 the sweep outward.
     """
 
     design: Design
@@ -151,6 +172,10 @@ class LandscapeResult:
     #: whether the probe carried the strip to the mirrored mode I (False: it jammed, or
     #: the solver failed on the way: see ``status``)
     reached_mirror: bool = True
+    #: the folds of the probe path (limit points in the probe position, where the path
+    #: turns back), each ``{"delta_T_star", "F_T_star", "U_star"}`` at the fold, and
+    #: ``snap``: True where the path turned back for good and snapped from there
+    folds: tuple = ()
 
     def __repr__(self) -> str:
         modes = ", ".join(f"{m.kind} {m.delta_T_star:+.3f} {m.verdict}" for m in self.modes)
@@ -325,7 +350,7 @@ def _find_modes(model, probe, t_star, f_star, u_star, states, settings, u0) -> l
     system (:func:`_refine`): its ``delta_T*`` and ``U*`` are the equilibrium's, not an
     interpolation between probe states, so they do not depend on the probe's steps. A zero
     that does not refine (a jump of the path) keeps the interpolated values."""
-    modes = []
+    modes, segments = [], []
     free_problem = compression_problem(model)  # the strip without the probe
     y0 = model.midpoint.position(model.q_ref)[1]
     length = model.design.membrane.length
@@ -348,15 +373,19 @@ def _find_modes(model, probe, t_star, f_star, u_star, states, settings, u0) -> l
         stable, lowest = _mode_at(model, free_problem, q_mode, settings)
         modes.append(Mode(classify_mode(model, q_mode), at, float(u_mode), stable,
                           bool(slope > 0), lowest, refined=refined is not None))
-    return _with_barriers(modes, t_star, u_star)
+        segments.append(int(i))
+    return _with_barriers(modes, segments, u_star)
 
 
-def _with_barriers(modes, t_star, u_star) -> list[Mode]:
-    """Each mode's barrier to each neighbouring mode, ``U0`` units. Where the neighbour is
-    a refined unstable equilibrium (a saddle of the free system, the top of the pass) the
+def _with_barriers(modes, segments, u_star) -> list[Mode]:
+    """Each mode's barrier to each neighbouring mode along the path, ``U0`` units (mode
+    ``k`` lies between probe states ``segments[k]`` and ``segments[k] + 1``; "left" is the
+    neighbour before it along the path, "right" the one after). Where the neighbour is a
+    refined unstable equilibrium (a saddle of the free system, the top of the pass) the
     barrier is the difference of the two equilibria's energies, which no probe step
     changes; otherwise (a neighbour that is stable, or not refined) it is the highest
-    probe state between them. An unstable mode has none (it is a top, not a well)."""
+    probe state between them along the path. An unstable mode has none (it is a top, not
+    a well)."""
     out = []
     for k, mode in enumerate(modes):
         barriers = {}
@@ -366,8 +395,8 @@ def _with_barriers(modes, t_star, u_star) -> list[Mode]:
                 if mode.refined and neighbour.refined and not neighbour.stable:
                     peak = neighbour.U_star
                 else:
-                    lo, hi = sorted((mode.delta_T_star, neighbour.delta_T_star))
-                    between = u_star[(t_star >= lo) & (t_star <= hi)]
+                    lo, hi = sorted((segments[k], segments[other]))
+                    between = u_star[lo + 1:hi + 1]
                     peak = max(between.max(initial=-np.inf), neighbour.U_star)
                 barriers[side] = float(peak - mode.U_star)
         out.append(replace(mode, barriers=barriers))
@@ -379,18 +408,22 @@ def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None)
     ends ``jammed`` at the first state beyond one of the design's limits, and ``crossed``
     (the sweep's second value) says which: ``(name, value)``."""
     targets = np.linspace(start, stop, steps + 1)
-    limits = model.design.limits.model_dump()
     crossed: list[tuple[str, float]] = []
 
     def jammed(point):
-        values = limit_values(model, point.q, point.evaluation)
-        for name, limit in limits.items():
-            if values[name] > limit:
-                crossed.append((name, values[name]))
-                return Status.JAMMED
+        beyond = limit_crossed(model, point.q, point.evaluation)
+        if beyond is not None:
+            crossed.append(beyond)
+            return Status.JAMMED
         return None
 
     path = follow_path(problem, q_start, targets, settings, progress=progress, stop=jammed)
+    if path.status is Status.JAMMED and crossed:  # said in delta_T*, not the probe's mm
+        n, length = model.n_dof, model.design.membrane.length
+        y0 = model.midpoint.position(model.q_ref)[1]
+        at = (model.midpoint.heights(path.points[-1].q[None, :n])[0] - y0) / length
+        path = replace(path, message=f"jammed at delta_T* = {at:+.4f}: "
+                       f"{describe_limit(*crossed[0])}")
     return path, (crossed[0] if crossed else None)
 
 
@@ -509,13 +542,21 @@ def _unprobed(design, start, settings, star, status=None, message=None) -> Lands
     """The result of a landscape whose start compression failed: its status and message
     (or those given), no probe states."""
     empty = np.zeros(0)
+    locked = status is None and start.status is Status.JAMMED and start.jam is not None
+    jam = None
+    if locked:  # the start compression locked: the probe never starts, the design jams
+        mid = start.mid_deflection[-1] if len(start.mid_deflection) else 0.0
+        jam = {"limit": start.jam["limit"], "value": start.jam["value"],
+               "delta_T_star": float(mid / design.membrane.length), "F_T_star": 0.0,
+               "U_star": None, "at": "start compression",
+               "delta_L_star": float(start.jam["delta_L"] / design.membrane.length)}
     return LandscapeResult(
         design=design, model=start.model, end_shortening_star=star, delta_T_star=empty,
         F_T_star=empty, U_star=empty, n_contacts=np.zeros(0, dtype=int),
         branch=np.zeros(0, dtype=int), states=(), contacts=(), modes=(), bifurcations=(),
-        jammed=False, status=status or start.status,
+        jammed=locked, status=status or start.status,
         message=message or f"start compression to delta_L* = {star:g}: {start.message}",
-        U0=float("nan"), settings=settings, start=start, reached_mirror=False)
+        U0=float("nan"), settings=settings, start=start, reached_mirror=False, jam=jam)
 
 
 def _status(across, outward, past_mirror: bool) -> Status:
@@ -542,7 +583,10 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
     f_t = np.array([p.evaluation.gradient[n] for p in points])
     # the strip's energy, without the probe spring's
     u = np.array([p.evaluation.membrane_energy + p.evaluation.contact_energy for p in points])
-    order = np.argsort(y, kind="stable")
+    # the path's own order, a parametric curve, oriented from its -y end to its +y end
+    # (increasing delta_T* wherever the path has no fold)
+    flip = len(points) > 1 and y[0] > y[-1]
+    order = np.arange(len(points))[::-1] if flip else np.arange(len(points))
     t_star = (y[order] - y0) / membrane.length
     f_star = f_t[order] * membrane.length**2 / membrane.bending_stiffness
     u_star = u[order] / u0
@@ -556,6 +600,7 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
     if jammed and crossed is not None:  # the state beyond the limit ended the sweep
         last = across.points[-1]
         jam = {"limit": crossed[0], "value": float(crossed[1]),
+               "reason": describe_limit(*crossed),
                "delta_T_star": float((model.midpoint.heights(last.q[None, :n])[0] - y0)
                                      / membrane.length),
                "F_T_star": float(last.evaluation.gradient[n] * membrane.length**2
@@ -565,6 +610,9 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
     modes = _find_modes(model, probe, t_star, f_star, u_star, states, settings, u0)
     bifurcations = tuple(sorted((b - y0) / membrane.length
                                 for b in across.bifurcations + outward.bifurcations))
+    folds = (_folds(outward, model, y0, u0, reverse=True)
+             + _folds(across, model, y0, u0, reverse=False))
+    folds = folds[::-1] if flip else folds
     status = _status(across, outward, past_mirror)
     message = "; ".join(f"{name} sweep: {p.message}" for name, p in
                         (("across", across), ("outward", outward)) if p.message)
@@ -576,4 +624,31 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
         contacts=tuple(points[i].evaluation.contacts for i in order), modes=tuple(modes),
         bifurcations=bifurcations, jammed=jammed, status=status, message=message, U0=u0,
         settings=settings, start=start, jam=jam, reached_mirror=bool(past_mirror),
+        folds=folds,
     )
+
+
+def _folds(path, model, y0, u0, reverse: bool) -> tuple[dict, ...]:
+    """The folds of one probe sweep as ``{"delta_T_star", "F_T_star", "U_star", "snap"}``,
+    each interpolated at the fold from its three states (:class:`~.path.Fold`), in the
+    order of the landscape's arrays (``reverse`` for the outward sweep)."""
+    membrane = model.design.membrane
+    n = model.n_dof
+    snapped = {i - 1 for i in path.snaps}
+    out = []
+    for fold in path.folds:
+        around = [path.points[i] for i in range(fold.index - 1, fold.index + 2)
+                  if 0 <= i < len(path.points)]
+        weights = fold.weights if len(around) == 3 else (1.0,)
+        if len(around) != 3:
+            around = [path.points[fold.index]]
+        y = model.midpoint.heights(np.array([p.q[:n] for p in around]))
+        f = np.array([p.evaluation.gradient[n] for p in around])
+        u = np.array([p.evaluation.membrane_energy + p.evaluation.contact_energy
+                      for p in around])
+        w = np.asarray(weights)
+        out.append({"delta_T_star": float((w @ y - y0) / membrane.length),
+                    "F_T_star": float(w @ f * membrane.length**2
+                                      / membrane.bending_stiffness),
+                    "U_star": float(w @ u / u0), "snap": fold.index in snapped})
+    return tuple(reversed(out)) if reverse else tuple(out)

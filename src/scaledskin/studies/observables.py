@@ -10,8 +10,13 @@ import numpy as np
 from ..model.assembly import Model
 from ..model.energy import element_coordinates
 
-__all__ = ["adjacent_pairs", "classify_mode", "closed_gaps", "curvature_profile",
-           "hinge_curvatures", "limit_values"]
+__all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
+           "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values"]
+
+#: an element whose chord is below this fraction of its length is crushed: the model's
+#: validity guard, which no setting switches off (the discrete membrane has left any
+#: physical state: a scale pressed through the membrane, a gap squeezed to nothing)
+CRUSHED_CHORD = 0.05
 
 
 def _deflection(model: Model, q: np.ndarray) -> np.ndarray:
@@ -41,6 +46,37 @@ def limit_values(model: Model, q: np.ndarray, evaluation) -> dict[str, float]:
         stress = float(np.max(floats[:, 1] / (packed.poly_length[pen] * membrane.width))
                        / membrane.modulus)
     return {"membrane_strain": strain, "bond_stress_star": stress}
+
+
+def scale_contacts(model: Model, contacts) -> int:
+    """The penetrating vertices between two scales' bodies among ``contacts`` (a state's
+    :class:`~scaledskin.model.contact.BodyContact` records): a scale bearing on a clamp
+    jaw is not a scale-to-scale contact (the paper's onsets count these only)."""
+    scales = len(model.rigid_bodies)
+    return sum(1 for c in contacts if c.bodies[0] < scales and c.bodies[1] < scales)
+
+
+def limit_crossed(model: Model, q: np.ndarray, evaluation) -> tuple[str, float] | None:
+    """The first of the design's limits (:func:`limit_values`) that the state passes, as
+    ``(name, value)``, or the validity guard ``("crushed_chord", l / l0)`` where an element's
+    chord is below :data:`CRUSHED_CHORD` of its length; None where the state is within
+    every one. This is what ends a study ``jammed``."""
+    values = limit_values(model, q, evaluation)
+    for name, limit in model.design.limits.model_dump().items():
+        if values[name] > limit:
+            return name, values[name]
+    ratio = model.beams.min_chord_ratio(q[:model.n_dof])
+    if ratio < CRUSHED_CHORD:
+        return "crushed_chord", ratio
+    return None
+
+
+def describe_limit(name: str, value: float) -> str:
+    """A jam's cause in words: ``"membrane strain 0.25 (limit 0.2)"``."""
+    if name == "crushed_chord":
+        return (f"a membrane element crushed to {value:.3g} of its length (the model's "
+                f"validity guard, {CRUSHED_CHORD:g})")
+    return f"{name.replace('_', ' ')} {value:.3g}"
 
 
 def classify_mode(model: Model, q: np.ndarray) -> str | None:

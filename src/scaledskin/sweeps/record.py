@@ -101,6 +101,7 @@ def _landscape_row(design: Design, study: dict):
                      if held is not None else None),
         "first_contact_star": _number(first / membrane.length) if first is not None else None,
         "bifurcations": [float(b) for b in result.bifurcations],
+        "folds": [dict(f) for f in result.folds],
         "max_contacts": int(result.n_contacts.max()) if len(result.n_contacts) else 0,
     }
     n = result.model.n_dof
@@ -130,6 +131,7 @@ def _compress_row(design: Design, study: dict):
         "first_contact_star": _number(first / membrane.length) if first is not None else None,
         "all_closed_star": _number(closed / membrane.length) if closed is not None else None,
         "bifurcations": [float(b) / membrane.length for b in result.bifurcations],
+        "folds": [dict(f) for f in result.folds],
         "max_contacts": int(result.n_contacts.max()) if len(result.n_contacts) else 0,
     }
     count = len(result.states)
