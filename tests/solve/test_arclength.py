@@ -172,8 +172,10 @@ def test_a_path_that_turns_back_for_good_ends_at_its_fold():
     # start on the stable branch x < 1/2 at t = -2 (x = -1)
     result = follow_path(_turning_back(), np.array([-2.0, -1.0]), np.linspace(-2, 1, 13),
                          SolverSettings())
-    assert result.status is Status.DIVERGED
-    assert "no equilibrium beyond the fold" in result.message
+    # nothing lies beyond the fold: the parameter cannot be pushed further, a lock (a
+    # verdict under displacement control, as a limit is)
+    assert result.status is Status.JAMMED
+    assert result.message.startswith("locked at t = 0.25")
     assert len(result.folds) == 1 and abs(result.folds[0].t - 0.25) < 1e-3
     # the path ends at the fold's state: the branch behind it is dropped
     assert result.points[-1].t == pytest.approx(result.folds[0].t, abs=5e-3)

@@ -59,3 +59,29 @@ def test_the_folds_are_saved_and_read_back(looped, tmp_path):
     back = scaledskin.load_result(tmp_path / "loop")
     assert back.folds == looped.folds
     np.testing.assert_array_equal(back.delta_T_star, looped.delta_T_star)
+
+
+def test_force_control_finds_the_displacement_controlled_path(tmp_path):
+    # a dead load of 1.5 Euler loads on the moving clamp: the end shortening it reaches,
+    # compressed to under displacement control, gives the same force back (one equilibrium
+    # path, two parametrisations), to the solver's tolerance
+    strip = scaledskin.design_from_dict({"membrane": dict(PAPER_STRIP)})
+    euler = strip.membrane.euler_load
+    loaded = scaledskin.compress(strip, to=1.5 * euler, steps=30, control="force")
+    assert loaded.status == "converged" and loaded.control == "force"
+    np.testing.assert_allclose(loaded.force, np.linspace(0, 1.5 * euler, 31))
+    assert np.all(np.diff(loaded.end_shortening) > 0)  # the clamp moves in with the load
+    back = scaledskin.compress(strip, to=float(loaded.end_shortening[-1]), steps=60)
+    assert back.force[-1] == pytest.approx(1.5 * euler, rel=1e-6)
+    scaledskin.save(loaded, tmp_path / "force")
+    again = scaledskin.load_result(tmp_path / "force")
+    assert again.control == "force"
+    np.testing.assert_array_equal(again.end_shortening, loaded.end_shortening)
+
+
+def test_a_force_control_argument_out_of_range_is_refused():
+    strip = scaledskin.design_from_dict({"membrane": dict(PAPER_STRIP)})
+    with pytest.raises(scaledskin.StudyArgumentError, match="final load"):
+        scaledskin.compress(strip, to=-1.0, control="force")
+    with pytest.raises(scaledskin.StudyArgumentError, match="control"):
+        scaledskin.compress(strip, to=1.0, control="torque")

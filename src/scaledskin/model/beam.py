@@ -249,12 +249,10 @@ class BeamSet:
 
     def min_chord_ratio(self, q: np.ndarray) -> float:
         """The smallest ratio ``l / l0`` of an element's current chord to its length
-        (1 for no element): near 0, an element crushed flat."""
-        if not len(self.dofs):
-            return 1.0
-        ends = self.coordinates(q)
-        chords = np.hypot(ends[:, 3] - ends[:, 0], ends[:, 4] - ends[:, 1])
-        return float(np.min(chords / self.l0))
+        (1 for no element): near 0, an element crushed flat. Compiled: the validity guard
+        checks it at every state."""
+        return (float(_min_chord_ratio(q, self.dofs, self.offsets, self.l0))
+                if len(self.dofs) else 1.0)
 
     def coordinates(self, q: np.ndarray) -> np.ndarray:
         """Element end coordinates (n_e, 6) ``[x1, y1, th1, x2, y2, th2]`` through the map."""
@@ -273,6 +271,17 @@ def _max_strain(q, dofs, offsets, l0):
         chord = np.hypot(x[3] - x[0], x[4] - x[1])
         worst = max(worst, abs(chord / l0[e] - 1.0))
     return worst
+
+
+@njit(cache=True, error_model="numpy")
+def _min_chord_ratio(q, dofs, offsets, l0):
+    """The smallest ``l / l0`` over the elements (``l`` the chord)."""
+    x, o = np.empty(6), np.empty(4)
+    least = np.inf
+    for e in range(dofs.shape[0]):
+        _ends(q, dofs, offsets, e, x, o)
+        least = min(least, np.hypot(x[3] - x[0], x[4] - x[1]) / l0[e])
+    return least
 
 
 @njit(cache=True, error_model="numpy")

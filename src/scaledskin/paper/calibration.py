@@ -22,8 +22,10 @@ __all__ = ["P2_TARGET", "calibrated_bond", "critical_force_ratio"]
 
 #: the paper's measured critical force ratio, scaled strip over bare (figure 4, P2)
 P2_TARGET = 3.0
-#: the compression of figure 4 (mode Ie), as P2's finding measures it
-TO, STEPS = 6.0, 120
+#: the compression of figure 4 (mode Ie) as P2's finding measures it, to 2 mm: its steps
+#: (0.05 mm) and so its states and its knee (below 0.5 mm) are those of the figure's 6 mm run,
+#: and the jaws' contacts from 0.65 mm made the 6 mm run 4 times slower
+TO, STEPS = 2.0, 40
 
 
 @functools.lru_cache(maxsize=1)

@@ -233,6 +233,9 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None,
     k_ie = ie.hinge_curvatures_at(6.0)["kappa_smeared"][1:-1]
     uniform = bool(np.all(k_ii > 0) and k_ii.max() / k_ii.min() < tol["P4"])
     localised = bool(np.sign(k_ie.min()) != np.sign(k_ie.max()))
+    # a run that jammed before 6 mm has no state there to judge (its nearest is earlier)
+    short = [f"{mode} jammed at {run.end_shortening[-1]:.3g} mm" for mode, run in runs.items()
+             if run.end_shortening[-1] < 6.0 - 1e-9]
     rigid = "rigid bonded segments: only 3.5 mm of membrane bends (docs/validation.md)"
     return _figure([
         Finding("P2", "critical force, scaled / bare", "about 3", f"{ratio:.1f}",
@@ -243,8 +246,11 @@ def fig4(bond: dict | None = None, tolerances: dict | None = None,
                 onsets, "the gaps close at a hinge rotation d/(t_m/2 + t); the rigid-link chain "
                 "reaches it earlier (docs/validation.md)"),
         Finding("P4", "curvature at delta_L = 6 mm", "Ii near-uniform, Ie localised",
+                "; ".join(short) if short else
                 f"Ii gaps {np.round(k_ii, 3).tolist()}; Ie {np.round(k_ie, 3).tolist()} (1/mm)",
-                uniform and localised),
+                uniform and localised and not short,
+                "the compression locks before 6 mm (the membrane strain passes its limit)"
+                if short else ""),
     ], saved=tuple(Saved(f"fig4_{mode}", run, profile_at=6.0) for mode, run in runs.items())
        + (Saved("fig4_bare", bare),),
        compression_panels=(

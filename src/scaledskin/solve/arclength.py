@@ -47,8 +47,9 @@ from .problem import Problem
 __all__ = ["ArcResult", "bordered_solve", "corrector", "parameter_rate"]
 
 #: corrector iterations before the arc step is cut (a corrector that converges at all
-#: takes 2-6 near the path; more only spend solves before the cut that comes anyway)
-CORRECTOR_ITERATIONS = 10
+#: takes 2-5 near the path; more only spend solves before the cut that comes anyway:
+#: 6 against 10 took 11 s against 16 s on a locked fig. 10-family design)
+CORRECTOR_ITERATIONS = 6
 #: corrector iterations between two evaluations of ``d g / d t`` (the coupling of the
 #: prescribed DOF changes with the rotation of the elements it drives, slowly: a column
 #: a few iterations old keeps the corrector's convergence, and each costs two gradients)

@@ -230,8 +230,9 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if not result.converged:
                 state["cuts"], consecutive, h = state["cuts"] + 1, consecutive + 1, 0.5 * h
                 cuts_here += 1
-                if (settings.continuation and consecutive >= settings.arc_after_cuts
-                        and result.finite):
+                # cuts in a row, or sub-steps that converge ever shorter (a stall): arc length
+                if settings.continuation and result.finite and (
+                        consecutive >= settings.arc_after_cuts or cuts_here > stall // 2):
                     outcome = _continue_by_arc(problem, settings, points, t, sign, targets,
                                                state, budget, stop)
                     if outcome is not None:  # the path ended inside the continuation
@@ -307,12 +308,14 @@ ARC_STEPS = 400
 TRIAL_STEPS = 12
 TRIAL_CUTS = 3
 #: a corrector of at most this many iterations lets the arc step grow by half; one of more
-#: than twice as many halves it
+#: than one more halves it
 ARC_EASY = 4
 #: the largest turn of the path in one arc step (rad), until the step is :data:`ARC_KINK`
 #: of the first: past it the step is cut (a fold's curvature resolved by short steps)
 ARC_TURN = 0.2
 ARC_KINK = 1e-3
+#: a snap that finds no state one step past its fold tries this fraction of the step
+SNAP_SHORTER = 0.25
 #: Newton iterations of a snap (a jump from a fold to a remote stable state), in
 #: ``max_iterations`` of the settings
 SNAP_ITERATIONS = 8
@@ -493,7 +496,7 @@ def _continue_by_arc(problem, settings, points, t_fail, sign, targets, state, bu
         if result.iterations <= ARC_EASY:
             ds = min(1.5 * ds, ds_max, max(ceiling, ds))
             ceiling *= 1.1
-        elif result.iterations > 2 * ARC_EASY:
+        elif result.iterations > ARC_EASY + 1:  # a hard corrector: the step was long
             ds *= 0.5
         forward = travel == sign and (point.t - t_fail) * sign >= 0.0
         if forward and require_fold and not _folds_since(state, first):
@@ -551,13 +554,24 @@ def _snap(problem, settings, points, first, state, budget, stop, sign, t_fail, k
     step = max(abs(t_fail - start.t), 1e-6 * problem.parameter_scale)
     jump = replace(settings, max_iterations=SNAP_ITERATIONS * settings.max_iterations,
                    stability_check=True)
-    t = start.t + sign * step
-    result = _solve(problem, start.q, t, jump)
-    budget.spend(result)
+    for length in (step, SNAP_SHORTER * step):  # Newton's descent, then the plain descent
+        t = start.t + sign * length
+        result = _solve(problem, start.q, t, jump)
+        budget.spend(result)
+        if not result.converged and result.finite:
+            result = descend(problem, problem.prescribe(start.q, t), settings)
+            budget.spend(result)
+        if result.converged:
+            break
     if not result.converged:
-        status = Status.DIVERGED if result.finite else Status.NONFINITE
-        return status, (f"no equilibrium beyond the fold at t = {start.t:.6g}: the path "
-                        "turns back there, and no stable state was found to snap to")
+        if not result.finite:
+            return Status.NONFINITE, f"non-finite values beyond the fold at t = {start.t:.6g}"
+        # both continuations go back and nothing lies beyond: under displacement control
+        # the parameter cannot be pushed further, the structure is locked there (a verdict,
+        # as a limit is; the landscape names it "turning_point")
+        return Status.JAMMED, (f"locked at t = {start.t:.6g}: the path turns back there and "
+                               "neither Newton nor an energy descent finds an equilibrium "
+                               "beyond it")
     stable = _is_stable(result)
     if not stable:
         result, stable = _leave_unstable(problem, result, settings)

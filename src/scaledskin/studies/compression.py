@@ -329,10 +329,11 @@ def _result(design, model, path: PathResult, to, steps, settings,
 def _jam(model, path: PathResult, crossed, control: str = "displacement") -> dict | None:
     """The jam of a compression that ended ``jammed``: the limit crossed, its value, and
     the first state beyond it."""
-    if path.status is not Status.JAMMED or not crossed or not path.points:
+    if path.status is not Status.JAMMED or not path.points:
         return None
     last = path.points[-1]
-    name, value = crossed[0]
+    # no limit crossed: the path turned back and nothing lies beyond (a turning point)
+    name, value = crossed[0] if crossed else ("turning_point", float("nan"))
     shortening, force = _shortening_force(model, last, control)
     return {"limit": name, "value": float(value), "delta_L": shortening, "F_L": force}
 
@@ -366,10 +367,10 @@ def _folds(model, path: PathResult, control: str = "displacement") -> tuple[dict
     snapped = {i - 1 for i in path.snaps}
     out = []
     for fold in path.folds:
-        around = [path.points[i] for i in range(fold.index - 1, fold.index + 2)]
-        if fold.index == 0 or fold.index + 1 >= len(path.points):
+        if fold.index == 0 or fold.index + 1 >= len(path.points):  # the path's end
             around, weights = [path.points[fold.index]], np.ones(1)
         else:
+            around = [path.points[i] for i in range(fold.index - 1, fold.index + 2)]
             weights = np.asarray(fold.weights)
         pairs = np.array([_shortening_force(model, p, control) for p in around])
         out.append({"delta_L": float(weights @ pairs[:, 0]),
@@ -427,12 +428,12 @@ def compress(design: Design, to: float, steps: int = 100,
         crossed: list = []
         path = follow_path(problem, model.q_ref, targets, settings, tick,
                            stop=_jam_check(model, crossed))
-        if path.status is Status.JAMMED and crossed:
-            name, value = crossed[0]
+        if path.status is Status.JAMMED and path.points:
             shortening, _ = _shortening_force(model, path.points[-1], control)
+            why = (describe_limit(*crossed[0]) if crossed else
+                   "the path turns back there and no equilibrium lies beyond it")
             path = replace(path, message=f"locked at delta_L* = "
-                           f"{shortening / design.membrane.length:.4g}: "
-                           f"{describe_limit(name, value)}")
+                           f"{shortening / design.membrane.length:.4g}: {why}")
     result = _result(design, model, path, to, steps, settings, crossed, control)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)

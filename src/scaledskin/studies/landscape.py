@@ -597,10 +597,12 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
     past_mirror = reached * np.sign(start_star) <= -abs(start_star)
     jammed = across.status is Status.JAMMED and not past_mirror
     jam = None
-    if jammed and crossed is not None:  # the state beyond the limit ended the sweep
+    if jammed:  # the state beyond the limit (or the turning point) ended the sweep
         last = across.points[-1]
+        crossed = crossed or ("turning_point", float("nan"))
         jam = {"limit": crossed[0], "value": float(crossed[1]),
-               "reason": describe_limit(*crossed),
+               "reason": (describe_limit(*crossed) if crossed[0] != "turning_point" else
+                          across.message),
                "delta_T_star": float((model.midpoint.heights(last.q[None, :n])[0] - y0)
                                      / membrane.length),
                "F_T_star": float(last.evaluation.gradient[n] * membrane.length**2
