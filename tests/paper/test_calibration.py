@@ -8,6 +8,7 @@ from scaledskin.paper.calibration import P2_TARGET, calibrated_bond, critical_fo
 pytestmark = pytest.mark.validation
 
 
+@pytest.mark.slow  # a dozen bonded compressions on the Python Newton (jaw contacts): 37 s
 def test_the_calibrated_bond_gives_the_papers_critical_force_ratio():
     bond = calibrated_bond()
     assert set(bond) == {"modulus"} and 0.05 < bond["modulus"] < 45.0

@@ -48,6 +48,7 @@ def _cli(*args):
     return [sys.executable, "-m", "scaledskin.face.cli", *map(str, args)]
 
 
+@pytest.mark.slow  # 60 s on 2 cores since issue 17 (its killed designs pass folds now)
 def test_a_sweep_killed_three_times_ends_with_the_rows_of_one_run(tmp_path):
     path = write_sweep(tmp_path, KILL_GRID)
     reference = tmp_path / "reference.sqlite"

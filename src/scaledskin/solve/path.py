@@ -254,8 +254,11 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                     return end(status, f"no convergence near t = {t:.6g} after "
                                f"{consecutive} step cuts" + why)
                 continue
-            if settings.continuation and (result.started_unstable or _jumped(
-                    problem, points[-1], t, predicted, result.q)) and not _branch_continues(
+            # (a zero-order predictor, the first step after a start or a switch, moves the
+            # state only by the step: its correction is no jump)
+            if settings.continuation and (result.started_unstable or (
+                    len(history) > 1 and _jumped(problem, points[-1], t, predicted,
+                                                 result.q))) and not _branch_continues(
                     problem, points[-1], t, predicted, settings):
                 # the step crossed a loss of stability: a bifurcation (the descent's branch
                 # switch stands) or a fold (the descent jumped off the path's end): arc
@@ -368,7 +371,7 @@ JUMP_RATIO = 5.0
 
 
 #: Newton iterations of the test whether the path's own branch continues past a step
-CONTINUES_ITERATIONS = 8
+CONTINUES_ITERATIONS = 25
 
 
 def _branch_continues(problem, last: PathPoint, t: float, predicted: np.ndarray,
@@ -381,7 +384,9 @@ def _branch_continues(problem, last: PathPoint, t: float, predicted: np.ndarray,
     plain = replace(settings, stability_check=False,
                     max_iterations=min(settings.max_iterations, CONTINUES_ITERATIONS))
     result = _solve(problem, predicted, t, plain)
-    return bool(result.converged) and not _jumped(problem, last, t, predicted, result.q)
+    return bool(result.converged) and (
+        not _jumped(problem, last, t, predicted, result.q)
+        or bool(np.array_equal(predicted[problem.free], last.q[problem.free])))
 
 
 def _jumped(problem, last: PathPoint, t: float, predicted: np.ndarray,
@@ -389,11 +394,19 @@ def _jumped(problem, last: PathPoint, t: float, predicted: np.ndarray,
     """Whether Newton's correction moved far from the predicted path (a fold passed, a
     branch switched): more than :data:`JUMP_RATIO` times the predictor's own move, the
     step in ``t`` included (scaled, largest component)."""
-    free, s = problem.free, problem.scale[problem.free]
-    move = max(float(np.abs((predicted[free] - last.q[free]) / s).max(initial=0.0)),
-               abs(t - last.t) / problem.parameter_scale)
-    correction = float(np.abs((q[free] - predicted[free]) / s).max(initial=0.0))
-    return correction > JUMP_RATIO * move
+    return bool(_jump(predicted, last.q, q, problem.free, problem.scale,
+                      abs(t - last.t) / problem.parameter_scale, JUMP_RATIO))
+
+
+@njit(cache=True, error_model="numpy")
+def _jump(predicted, last, q, free, scale, dt_scaled, ratio):
+    """:func:`_jumped`'s test, compiled (it runs at every step)."""
+    move, correction = dt_scaled, 0.0
+    for k in range(free.shape[0]):
+        i = free[k]
+        move = max(move, abs(predicted[i] - last[i]) / scale[i])
+        correction = max(correction, abs(q[i] - predicted[i]) / scale[i])
+    return correction > ratio * move
 
 
 def _fold_trial(problem, settings, points, t, sign, targets, state, budget, stop):

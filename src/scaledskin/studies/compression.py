@@ -350,8 +350,10 @@ def _jam_check(model, crossed: list):
     """The path's stop test: ``jammed`` at the first state beyond a limit of the design
     or the validity guard (:func:`~.observables.limit_crossed`), recorded in ``crossed``."""
 
+    limits = model.design.limits.model_dump()
+
     def stop(point):
-        beyond = limit_crossed(model, point.q, point.evaluation)
+        beyond = limit_crossed(model, point.q, point.evaluation, limits)
         if beyond is None:
             return None
         crossed.append(beyond)

@@ -409,9 +409,10 @@ def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None)
     (the sweep's second value) says which: ``(name, value)``."""
     targets = np.linspace(start, stop, steps + 1)
     crossed: list[tuple[str, float]] = []
+    limits = model.design.limits.model_dump()
 
     def jammed(point):
-        beyond = limit_crossed(model, point.q, point.evaluation)
+        beyond = limit_crossed(model, point.q, point.evaluation, limits)
         if beyond is not None:
             crossed.append(beyond)
             return Status.JAMMED

@@ -56,15 +56,22 @@ def scale_contacts(model: Model, contacts) -> int:
     return sum(1 for c in contacts if c.bodies[0] < scales and c.bodies[1] < scales)
 
 
-def limit_crossed(model: Model, q: np.ndarray, evaluation) -> tuple[str, float] | None:
+def limit_crossed(model: Model, q: np.ndarray, evaluation,
+                  limits: dict | None = None) -> tuple[str, float] | None:
     """The first of the design's limits (:func:`limit_values`) that the state passes, as
     ``(name, value)``, or the validity guard ``("crushed_chord", l / l0)`` where an element's
     chord is below :data:`CRUSHED_CHORD` of its length; None where the state is within
-    every one. This is what ends a study ``jammed``."""
-    values = limit_values(model, q, evaluation)
-    for name, limit in model.design.limits.model_dump().items():
-        if values[name] > limit:
-            return name, values[name]
+    every one. This is what ends a study ``jammed``. ``limits``: the design's limits as a
+    mapping, given by a caller that checks every state of a path (read once)."""
+    limits = model.design.limits.model_dump() if limits is None else limits
+    strain = model.beams.max_strain(q[:model.n_dof])
+    if strain > limits["membrane_strain"]:
+        return "membrane_strain", strain
+    table = evaluation.contact_table
+    if table is not None and table.n_records:  # the bond stress needs contacts
+        stress = limit_values(model, q, evaluation)["bond_stress_star"]
+        if stress > limits["bond_stress_star"]:
+            return "bond_stress_star", stress
     ratio = model.beams.min_chord_ratio(q[:model.n_dof])
     if ratio < CRUSHED_CHORD:
         return "crushed_chord", ratio
