@@ -7,13 +7,12 @@ import math
 
 import numpy as np
 import pytest
-from solver_fakes import Ev
+from solver_fakes import one_dof_problem
 
 from scaledskin.model.tangent import BandedTangent
 from scaledskin.solve.arclength import bordered_solve, corrector, parameter_rate
 from scaledskin.solve.newton import SolverSettings
 from scaledskin.solve.path import follow_path
-from scaledskin.solve.problem import Problem
 from scaledskin.solve.status import Status
 
 pytestmark = pytest.mark.unit
@@ -70,23 +69,10 @@ FOLD_T = 2.0 / (3.0 * math.sqrt(3.0))
 
 
 def _s_curve():
-    def energy(q):
-        x, t = q[1], q[0]
-        return float(0.5 * (x - t) ** 2 + x**4 / 4 - x**2)
-
-    def evaluate(q, with_hessian=True):
-        x, t = q[1], q[0]
-        tangent = (BandedTangent(np.array([[3 * x**2 - 1]], order="F"))
-                   if with_hessian else None)
-        return Ev(energy(q), np.array([-(x - t), x**3 - x - t]), tangent)
-
-    def prescribe(q, t):
-        q = q.copy()
-        q[0] = t
-        return q
-
-    return Problem(evaluate=evaluate, energy=energy, prescribe=prescribe,
-                   free=np.array([1]), scale=np.ones(2), energy_scale=1.0)
+    return one_dof_problem(
+        lambda q: float(0.5 * (q[1] - q[0]) ** 2 + q[1]**4 / 4 - q[1]**2),
+        lambda q: np.array([-(q[1] - q[0]), q[1]**3 - q[1] - q[0]]),
+        lambda q: 3 * q[1]**2 - 1)
 
 
 def _start(t):
@@ -150,22 +136,10 @@ def test_without_continuation_the_path_jumps_over_the_fold():
 def _turning_back():
     # U = x^2/2 - x^3/3 - t x: equilibria t = x - x^2, one fold at x = 1/2, t = 1/4, and no
     # equilibrium at all for t > 1/4 (U unbounded below in x)
-    def energy(q):
-        x, t = q[1], q[0]
-        return float(x**2 / 2 - x**3 / 3 - t * x)
-
-    def evaluate(q, with_hessian=True):
-        x, t = q[1], q[0]
-        tangent = BandedTangent(np.array([[1 - 2 * x]], order="F")) if with_hessian else None
-        return Ev(energy(q), np.array([-x, x - x**2 - t]), tangent)
-
-    def prescribe(q, t):
-        q = q.copy()
-        q[0] = t
-        return q
-
-    return Problem(evaluate=evaluate, energy=energy, prescribe=prescribe,
-                   free=np.array([1]), scale=np.ones(2), energy_scale=1.0)
+    return one_dof_problem(
+        lambda q: float(q[1]**2 / 2 - q[1]**3 / 3 - q[0] * q[1]),
+        lambda q: np.array([-q[1], q[1] - q[1]**2 - q[0]]),
+        lambda q: 1 - 2 * q[1])
 
 
 def test_a_path_that_turns_back_for_good_ends_at_its_fold():

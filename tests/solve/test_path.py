@@ -4,9 +4,8 @@ prescribed parameter, and its predictor, against closed forms."""
 
 import numpy as np
 import pytest
-from solver_fakes import Ev
+from solver_fakes import one_dof_problem as _problem
 
-from scaledskin.model.tangent import BandedTangent
 from scaledskin.solve.newton import SolverSettings
 from scaledskin.solve.path import (
     SHORTEST_STEP,
@@ -24,25 +23,6 @@ pytestmark = pytest.mark.unit
 K, C4 = 2.0, 0.5
 
 
-
-
-def _problem(energy, gradient, curvature):
-    """DOFs (t, x): DOF 0 is the path parameter, prescribed; x free. ``curvature(q)`` is
-    d^2 U / dx^2, the 1 x 1 free tangent."""
-
-    def evaluate(q, with_hessian=True):
-        tangent = None
-        if with_hessian:
-            tangent = BandedTangent(np.array([[curvature(q)]], order="F"))
-        return Ev(energy(q), gradient(q), tangent)
-
-    def prescribe(q, t):
-        q = q.copy()
-        q[0] = t
-        return q
-
-    return Problem(evaluate=evaluate, energy=energy, prescribe=prescribe,
-                   free=np.array([1]), scale=np.ones(2), energy_scale=1.0)
 
 
 # U = k/2 (x - t)^2 + c x^4: equilibria k (x - t) + 4 c x^3 = 0, i.e. t = x + 4 c x^3 / k,
