@@ -92,6 +92,16 @@ def test_report_sets_the_two_bond_models_side_by_side(tmp_path):
     assert "E_b = 1.028 MPa" in text and "2/2 findings agreed" in text
 
 
+def test_report_gives_the_sensitivity_a_sentence_per_finding(tmp_path):
+    findings = [Finding("P9", "a", "1", "1.0", True)]
+    text = write_report(tmp_path, Report(findings)).read_text()
+    assert "unstated" not in text  # not run: no section
+    sentences = ["P9: holds at 2 of 4 points.", "P10: no point of the grid makes it hold."]
+    text = write_report(tmp_path, Report(findings, sensitivity=sentences)).read_text()
+    assert "parameters the paper leaves unstated" in text
+    assert "- P9: holds at 2 of 4 points.\n- P10: no point" in text
+
+
 def test_tolerances_are_settable_and_listed(tmp_path):
     # P5's tolerance tightened to nothing: the bare landscape's P5 now differs, and the
     # report says which value judged it

@@ -14,11 +14,6 @@ def strip():
     return scaledskin.load_design(ROOT / "examples" / "paper_strip.toml")
 
 
-@pytest.fixture(scope="module")
-def experiment():
-    return scaledskin.load_design(ROOT / "examples" / "paper_experiment.toml")
-
-
 def test_a_compression_past_its_budget_is_interrupted_with_its_states(strip):
     # a million steps of the bare strip take minutes; the budget ends it in a fraction of
     # a second, keeping what converged
@@ -37,8 +32,11 @@ def test_a_generous_budget_changes_nothing(strip):
     assert (bounded.force == free.force).all()
 
 
-def test_a_landscape_past_its_budget_is_interrupted(experiment):
-    result = scaledskin.landscape(experiment, steps=100_000, max_seconds=0.5, allow_large=True)
+def test_a_landscape_past_its_budget_is_interrupted(strip):
+    # the bare strip: its path never locks (the paper experiment's start compression
+    # locks by its membrane strain at delta_L* = 0.065, which a warm run reaches within
+    # the budget), and 100,000 probe steps take some 8 s on 2 cores
+    result = scaledskin.landscape(strip, steps=100_000, max_seconds=0.5, allow_large=True)
     assert result.status is Status.INTERRUPTED
     assert "time budget" in result.message
 

@@ -289,9 +289,12 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
               help="not the plain model too (the rigid bond with every limit off)")
 @click.option("--tolerance", "tolerance", multiple=True, metavar="NAME=VALUE",
               help="an agreement tolerance of the report (repeatable), e.g. P2=0.1")
+@click.option("--sensitivity", is_flag=True,
+              help="also P7-P11 over the parameters the paper leaves unstated (t_m/L_m, "
+              "E_ct/E; see `scaledskin sensitivity`): a sentence each in the report")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_plain: bool,
-                      tolerance: tuple[str, ...], quiet: bool) -> None:
+                      tolerance: tuple[str, ...], sensitivity: bool, quiet: bool) -> None:
     """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
     from .reproduce import STUDIES, reproduce
 
@@ -326,7 +329,8 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_pla
 
             report = reproduce(out, list(only) or None, calibrated=not rigid_only,
                                tolerances=overrides or None, progress=advance,
-                               plain=not (rigid_only or no_plain))
+                               plain=not (rigid_only or no_plain),
+                               sensitivity=sensitivity)
     except OutputBusy as exc:
         _fail(f"--out {exc}")
     except OSError as exc:
@@ -341,6 +345,51 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_pla
                + ("" if report.plain is None else
                   f"; rigid bond, no limits: {report.plain_agreed}/{n}")
                + f"; report: {out / 'report.md'}")
+
+
+@main.command("sensitivity")
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
+              default=Path("results") / "sensitivity", show_default=True,
+              help="directory for sensitivity.csv, .md and .png")
+@click.option("--thickness-star", "thickness", multiple=True, type=float,
+              help="a membrane thickness ratio t_m/L_m of the grid (repeatable; default "
+              "0.014, 0.021, 0.028, 0.035, 0.042)")
+@click.option("--modulus-ratio", "modulus", multiple=True, type=float,
+              help="a contact modulus ratio E_ct/E of the grid (repeatable; default 6.67, "
+              "66.7, 667, 6667)")
+@click.option("--no-limits", "plain", is_flag=True,
+              help="every limit off (the paper's plain model; slower: nothing jams)")
+@click.option("--workers", type=click.IntRange(min=0), default=None,
+              help="worker processes (default: one per core; 0: in this process)")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def sensitivity_command(out: Path, thickness: tuple[float, ...], modulus: tuple[float, ...],
+                        plain: bool, workers: int | None, quiet: bool) -> None:
+    """Findings P7-P11 over the parameters the paper leaves unstated for its normalised
+    studies (membrane thickness t_m/L_m, contact modulus ratio E_ct/E): where each holds.
+    The defaults stay the experiment's; this measures, it does not tune."""
+    from ..paper.sensitivity import MODULUS_RATIOS, NORMALISED, THICKNESS_STARS
+    from .sensitivity import run_sensitivity, write_sensitivity
+
+    thickness, modulus = thickness or THICKNESS_STARS, modulus or MODULUS_RATIOS
+    bad = [v for v in (*thickness, *modulus) if not (v > 0.0 and v < float("inf"))]
+    if bad:
+        _fail(f"--thickness-star and --modulus-ratio take positive numbers, not {bad[0]:g}")
+    _out_folder(out)
+    _exit_on_signals(out)
+    jobs = len(thickness) * len(modulus) * len(NORMALISED)
+    try:
+        with tqdm(total=jobs, desc="sensitivity", unit="figure", disable=quiet) as bar:
+            result = run_sensitivity(thickness, modulus, plain=plain,
+                                     workers=os.cpu_count() or 1 if workers is None
+                                     else workers,
+                                     progress=lambda done, total: bar.update(done - bar.n))
+        write_sensitivity(result, out)
+    except OSError as exc:
+        _fail(f"the results could not be written into {out}: {exc.strerror or exc}",
+              EXIT_OUTPUT)
+    for key in result.keys:
+        click.echo(result.sentence(key))
+    click.echo(f"table: {out / 'sensitivity.md'}")
 
 
 def _progress_bar(total: int, quiet: bool, desc: str):

@@ -24,6 +24,9 @@ class Report:
     tolerances: dict | None = None
     #: the rigid bond with every limit off: exactly the paper's model
     plain: list[Finding] | None = None
+    #: where each of P7-P11 holds over the parameters the paper leaves unstated, a
+    #: sentence per finding (:class:`~scaledskin.paper.sensitivity.Sensitivity`), when run
+    sensitivity: list[str] | None = None
 
     @property
     def agreed(self) -> tuple[int, int | None]:
@@ -98,6 +101,11 @@ def write_report(out: Path, report: Report) -> Path:
             cells += ([g.tool, "agreed" if g.agreed else "differs"] if g else ["-", "-"])
         cells.append(f.reason)
         lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    if report.sensitivity:
+        lines += ["", "Sensitivity to the parameters the paper leaves unstated for its "
+                  "normalised studies (t_m/L_m and E_ct/E; rigid bond; table and map in "
+                  "`sensitivity/`):", ""]
+        lines += [f"- {sentence}" for sentence in report.sensitivity]
     if report.tolerances:
         from ..paper.tolerances import TOLERANCES
 

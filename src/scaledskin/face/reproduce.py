@@ -116,13 +116,15 @@ def _worker_start(parent: int, queue=None) -> None:
 CALIBRATED = "calibrated_bond"
 #: the folder of the plain model's files (rigid bond, every limit off)
 PLAIN = "no_limits"
+#: the folder of the sensitivity to the unstated parameters (``reproduce --sensitivity``)
+SENSITIVITY = "sensitivity"
 
 
 def reproduce(out: str | Path, only: list[str] | None = None,
               progress: Callable[[int, int, str], None] | None = None,
               workers: int = max(1, os.cpu_count() or 1),
               calibrated: bool = True, tolerances: dict | None = None,
-              plain: bool = True) -> Report:
+              plain: bool = True, sensitivity: bool = False) -> Report:
     """Run the paper's studies (all, or those named in ``only``) into ``out``, with the
     rigid bond, (``calibrated``) with the calibrated one, and (``plain``) with the rigid
     bond and every limit off (the paper's plain model, files in ``out/no_limits``).
@@ -146,6 +148,10 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         scales.
     tolerances : dict, optional
         Overrides of :data:`scaledskin.paper.tolerances.TOLERANCES` (name to value).
+    sensitivity : bool
+        Also run the findings P7-P11 over the grid of the two parameters the paper leaves
+        unstated (:func:`.sensitivity.run_sensitivity`, default limits; files in
+        ``out/sensitivity``): a sentence per finding in the report.
 
     Raises
     ------
@@ -231,8 +237,18 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     for name in names:
         if name in BARE_FIGURES:  # no scales: the bond and the limits change nothing
             bonded[name] = unlimited[name] = rigid[name]
+    sentences = None
+    if sensitivity:
+        from .sensitivity import run_sensitivity, write_sensitivity
+
+        swept = run_sensitivity(workers=workers, tolerances=tolerances,
+                                progress=lambda k, n: progress and progress(
+                                    done + k, total + n, "sensitivity"))
+        write_sensitivity(swept, out / SENSITIVITY)
+        sentences = [swept.sentence(key) for key in swept.keys]
     report = Report([f for name in names for f in rigid[name]],
                     [f for name in names for f in bonded[name]] if calibrated else None, bond,
-                    used, [f for name in names for f in unlimited[name]] if plain else None)
+                    used, [f for name in names for f in unlimited[name]] if plain else None,
+                    sentences)
     write_report(out, report)
     return report

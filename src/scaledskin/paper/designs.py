@@ -5,11 +5,16 @@ from __future__ import annotations
 
 from ..design import Design, design_from_dict
 
-__all__ = ["NO_LIMITS", "PAPER_MEMBRANE", "bare_strip", "normalised", "normalised_design",
+__all__ = ["CONTACT_MODULUS_RATIO", "MEMBRANE_THICKNESS_STAR", "NO_LIMITS",
+           "PAPER_MEMBRANE", "bare_strip", "normalised", "normalised_design",
            "paper_experiment"]
 
 PAPER_MEMBRANE = {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}
 CONTACT_MODULUS = 3000.0
+#: the normalised studies' values of the two parameters the paper leaves unstated there:
+#: the experiment's membrane thickness ratio t_m / L_m and contact modulus ratio E_ct / E
+MEMBRANE_THICKNESS_STAR = PAPER_MEMBRANE["thickness"] / PAPER_MEMBRANE["length"]
+CONTACT_MODULUS_RATIO = CONTACT_MODULUS / PAPER_MEMBRANE["modulus"]
 #: every limit of :class:`~scaledskin.design.Limits` off: exactly the paper's model (linear
 #: elastic, no bound on strain or bond stress), the report's third column
 NO_LIMITS = {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}
@@ -44,18 +49,26 @@ def paper_experiment(curvature_star: float = 1e-4, face: str = "top",
 def normalised(count: int, thickness_star: float, *, gap_star: float | None = None,
                length_star: float | None = None, face: str = "top",
                curvature_star: float = 1e-4, name: str | None = None,
-               bond: dict | None = None, limits: dict | None = None) -> Design:
-    """A uniform design of the normalised studies on the paper's strip (t_m / L_m = 0.028,
-    E_ct / E = 3000 / 4.5): ``t / L_m``, and ``d / L_m`` or ``L / L_m`` (the other follows
-    from ``N_s L + (N_s + 1) d = L_m``)."""
+               bond: dict | None = None, limits: dict | None = None,
+               membrane_thickness_star: float = MEMBRANE_THICKNESS_STAR,
+               contact_modulus_ratio: float = CONTACT_MODULUS_RATIO) -> Design:
+    """A uniform design of the normalised studies on the paper's strip: ``t / L_m``, and
+    ``d / L_m`` or ``L / L_m`` (the other follows from ``N_s L + (N_s + 1) d = L_m``).
+
+    ``membrane_thickness_star`` (``t_m / L_m``) and ``contact_modulus_ratio``
+    (``E_ct / E``) are the two parameters the paper leaves unstated for these studies; the
+    defaults are the experiment's, 0.028 and 3000 / 4.5 (:mod:`.sensitivity` varies them).
+    """
     length = PAPER_MEMBRANE["length"]
     if gap_star is None:
         gap_star = (1.0 - count * length_star) / (count + 1)
+    membrane = {**PAPER_MEMBRANE, "thickness": membrane_thickness_star * length}
     return design_from_dict(_bonded({
-        "membrane": dict(PAPER_MEMBRANE),
+        "membrane": membrane,
         "name": name or f"{face}, N_s={count}, t*={thickness_star:g}, d*={gap_star:.4g}",
         "scales": [{"face": face, "count": count, "thickness": thickness_star * length,
-                    "gap": gap_star * length, "contact_modulus": CONTACT_MODULUS}],
+                    "gap": gap_star * length,
+                    "contact_modulus": contact_modulus_ratio * PAPER_MEMBRANE["modulus"]}],
         "imperfection": {"curvature_star": curvature_star},
     }, bond, limits))
 

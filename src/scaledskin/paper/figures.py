@@ -280,10 +280,12 @@ def fig5(bond: dict | None = None, tolerances: dict | None = None,
 
 
 def fig6(bond: dict | None = None, tolerances: dict | None = None,
-          limits: dict | None = None) -> Figure:
+          limits: dict | None = None,
+          unstated: dict | None = None) -> Figure:
     """Figure 6: one face, t/L_m = 0.05, L/L_m = 0.15, N_s = 3, 5, 6 (P7)."""
+    unstate = unstated or {}
     designs = {f"N_s={n}": normalised(n, 0.05, length_star=0.15, **PAPER_SIDE, bond=bond,
-                                      limits=limits)
+                                      limits=limits, **unstate)
                for n in (3, 5, 6)}
     panel = _landscapes("fig6", designs, "one face, t*=0.05, L*=0.15", JAM_STEPS)
     results = panel.results
@@ -305,15 +307,17 @@ def fig6(bond: dict | None = None, tolerances: dict | None = None,
 
 
 def fig7(bond: dict | None = None, tolerances: dict | None = None,
-          limits: dict | None = None) -> Figure:
+          limits: dict | None = None,
+          unstated: dict | None = None) -> Figure:
     """Figure 7: one face, (a) d/L_m = 0.05, N_s = 3, t varied; (b) d/L_m = 0.01,
     t/L_m = 0.05, N_s varied (P8)."""
+    unstate = unstated or {}
     a = _landscapes("fig7a", {f"t*={t}": normalised(3, t, gap_star=0.05, **PAPER_SIDE,
-                                                   bond=bond, limits=limits)
+                                                   bond=bond, limits=limits, **unstate)
                               for t in (0.02, 0.05, 0.08)}, "one face, d*=0.05, N_s=3",
                     JAM_STEPS)
     b = _landscapes("fig7b", {f"N_s={n}": normalised(n, 0.05, gap_star=0.01, **PAPER_SIDE,
-                                                   bond=bond, limits=limits)
+                                                   bond=bond, limits=limits, **unstate)
                               for n in (3, 6, 9)}, "one face, d*=0.01, t*=0.05", JAM_STEPS)
     shown = "; ".join(_probe_outcome(label, r) for label, r in b.results.items())
     verdict = p8_jams_around_ie({int(label.split("=")[1]): r for label, r in b.results.items()},
@@ -324,13 +328,16 @@ def fig7(bond: dict | None = None, tolerances: dict | None = None,
 
 
 def fig9(bond: dict | None = None, tolerances: dict | None = None,
-          limits: dict | None = None) -> Figure:
+          limits: dict | None = None,
+          unstated: dict | None = None) -> Figure:
     """Figure 9: t/L_m = 0.04, d/L_m = 0.05, N_s = 3 on (a) one face each, (b) both (P9)."""
+    unstate = unstated or {}
     a = _landscapes("fig9a", {face: normalised(3, 0.04, gap_star=0.05, face=face, bond=bond,
-                                               limits=limits)
+                                               limits=limits, **unstate)
                               for face in ("top", "bottom")}, "one face each")
     b = _landscapes("fig9b", {"both": normalised(3, 0.04, gap_star=0.05, face="both",
-                                                 bond=bond, limits=limits)}, "both faces")
+                                                 bond=bond, limits=limits, **unstate)},
+                    "both faces")
     r = b.results["both"]
     verdict = p9_stable_mode_ii(r, resolved(tolerances))
     return _figure([Finding("P9", "both faces, t* = 0.04, d* = 0.05, N_s = 3",
@@ -339,17 +346,20 @@ def fig9(bond: dict | None = None, tolerances: dict | None = None,
 
 
 def fig10(bond: dict | None = None, tolerances: dict | None = None,
-          limits: dict | None = None) -> Figure:
+          limits: dict | None = None,
+          unstated: dict | None = None) -> Figure:
     """Figure 10: both faces, (a) t varied, (b) d varied, (c) N_s varied (P10, P11)."""
+    unstate = unstated or {}
     panels = (
         _landscapes("fig10a", {f"t*={t}": normalised(3, t, gap_star=0.05, face="both",
-                                                     bond=bond, limits=limits)
+                                                     bond=bond, limits=limits,
+                                                     **unstate)
                                for t in (0.02, 0.04, 0.06, 0.09)}, "both faces, d*=0.05"),
         _landscapes("fig10b", {f"d*={d}": normalised(3, 0.04, gap_star=d, face="both",
-                                                     bond=bond, limits=limits)
+                                                     bond=bond, limits=limits, **unstate)
                                for d in (0.03, 0.05, 0.08)}, "both faces, t*=0.04"),
         _landscapes("fig10c", {f"N_s={n}": normalised(n, 0.04, gap_star=0.03, face="both",
-                                                      bond=bond, limits=limits)
+                                                      bond=bond, limits=limits, **unstate)
                                for n in (2, 3, 4)}, "both faces, d*=0.03, t*=0.04"),
     )
     a, b, c = (panel.results for panel in panels)

@@ -254,11 +254,22 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                     return end(status, f"no convergence near t = {t:.6g} after "
                                f"{consecutive} step cuts" + why)
                 continue
-            # (a zero-order predictor, the first step after a start or a switch, moves the
-            # state only by the step: its correction is no jump)
-            if settings.continuation and (result.started_unstable or (
-                    len(history) > 1 and _jumped(problem, points[-1], t, predicted,
-                                                 result.q))) and not _branch_continues(
+            contacts = _contact_count(result.evaluation)
+            # the predictor came from the last two states: where a contact began or ended
+            # between them, or at this step, an indefinite start is the onset's, not a
+            # bifurcation's or a fold's
+            same_contacts = contacts == points[-1].contacts and (
+                len(points) < 2 or points[-2].contacts == contacts)
+            # did the step leave the path? A jump of its correction (measured against the
+            # predictor's move); after a zero-order predictor (the first step after a start
+            # or a switch), which moves the state only by the step, an indefinite start
+            # instead. Not an indefinite start elsewhere: a held contact makes the
+            # predictor's tangent indefinite at most steps of a contact path (the clipped
+            # overlap's curvature), and each false alarm cost a plain Newton and a fold
+            # trial (fig. 10 family, N_s = 5, t* 0.08, d* 0.05: 100 fold trials, 8.6 s)
+            left = (_jumped(problem, points[-1], t, predicted, result.q) if len(history) > 1
+                    else result.started_unstable and same_contacts)
+            if settings.continuation and left and not _branch_continues(
                     problem, points[-1], t, predicted, settings):
                 # the step crossed a loss of stability: a bifurcation (the descent's branch
                 # switch stands) or a fold (the descent jumped off the path's end): arc
@@ -272,12 +283,6 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                     h, consecutive, cuts_here = nominal, 0, 0
                     continue
             stable = _is_stable(result)  # reported even when not acted upon
-            contacts = _contact_count(result.evaluation)
-            # the predictor came from the last two states: where a contact began or ended
-            # between them, or at this step, an indefinite start is the onset's, not a
-            # bifurcation's
-            same_contacts = contacts == points[-1].contacts and (
-                len(points) < 2 or points[-2].contacts == contacts)
             if result.started_unstable and stable and settings.stability_check and same_contacts:
                 # the descent already left the lost branch (a contact onset, which also
                 # makes the predicted tangent indefinite, is not a bifurcation)
