@@ -3,13 +3,16 @@ moments and restarted, a sweep ends with exactly the rows of an uninterrupted ru
 worker processes give the rows of the in-process path; a restart computes only what is
 missing."""
 
+import hashlib
 import os
 import random
 import signal
 import subprocess
 import sys
+import threading
 import time
 
+import numpy as np
 import pytest
 
 from scaledskin.sweeps import load_sweep, open_store, sweep
@@ -26,11 +29,23 @@ count = [2, 3]
 """
 
 
+def _digest(curves: dict) -> str:
+    """The curves of a design as one hash of their arrays (names, dtypes, shapes, bytes)."""
+    h = hashlib.sha256()
+    for name in sorted(curves):
+        a = np.ascontiguousarray(curves[name])
+        h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
 def _rows(store_path):
-    """Every row, without the columns that vary from run to run (``*_seconds``)."""
+    """Every row, without the columns that vary from run to run (``*_seconds``), with the
+    design's curves (the store's second table) as a digest: a commit that wrote its row
+    but not its curves, or other curves, differs."""
     with open_store(store_path) as store:
-        return [{k: v for k, v in r.items() if not k.endswith("_seconds")}
-                for r in store.records()]
+        return [{**{k: v for k, v in r.items() if not k.endswith("_seconds")},
+                 "curves": _digest(store.curves(r["id"]))} for r in store.records()]
 
 
 def _count(store_path) -> int:
@@ -122,34 +137,120 @@ def test_two_sweeps_into_one_store_at_once_refuse_clearly(tmp_path):
             sweep(load_sweep(path), store, workers=0)
 
 
-def test_a_design_interrupted_by_ctrl_c_is_not_committed(tmp_path, monkeypatch):
-    # Ctrl-C inside a study ends it `interrupted` (its states kept); such a row is no result
-    # and must be computed again by the next run, not stored
-    import scaledskin.sweeps.run as run
-    from scaledskin.sweeps.record import Record
+@pytest.fixture(scope="module")
+def kill_grid(tmp_path_factory):
+    """The 40-design grid and the rows of one uninterrupted in-process run of it."""
+    folder = tmp_path_factory.mktemp("kill_grid")
+    path = write_sweep(folder, KILL_GRID)
+    reference = folder / "reference.sqlite"
+    sweep(load_sweep(path), reference, workers=0)
+    return path, _rows(reference)
 
-    real = run.make_backend
 
-    class Interrupting:
-        running = 0
+def test_ctrl_c_between_designs_stops_the_sweep_and_stores_only_what_finished(
+        kill_grid, tmp_path):
+    # the progress callback runs after each commit: a SIGINT sent there arrives between
+    # two designs; the sweep must stop there (before, it went on with the next design)
+    path, expected = kill_grid
+    store = tmp_path / "s.sqlite"
 
-        def __init__(self, backend):
-            self.backend = backend
+    def after(progress):
+        if progress.done == 2:
+            os.kill(os.getpid(), signal.SIGINT)
 
-        def run(self, tasks):
-            for record in self.backend.run(tasks):
-                row = dict(record.row, status="interrupted")
-                yield Record(record.id, row, record.curves)
+    with pytest.raises(KeyboardInterrupt) as stopped:
+        sweep(load_sweep(path), store, workers=0, progress=after)
+    assert (stopped.value.computed, stopped.value.todo) == (2, 40)
+    rows = _rows(store)
+    assert {r["id"] for r in rows} == {p.id for p in load_sweep(path).points()[:2]}
+    assert all(r in expected for r in rows)
+    # the sweep's handlers are gone with it: Ctrl-C raises again where it lands
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
-        def close(self):
-            self.backend.close()
 
-    monkeypatch.setattr(run, "make_backend", lambda w, s: Interrupting(real(w, s)))
-    path = write_sweep(tmp_path, "count = [3]\n")
-    summary = sweep(load_sweep(path), tmp_path / "s.sqlite", workers=0)
-    assert summary.computed == 0
-    with open_store(tmp_path / "s.sqlite") as store:
-        assert len(store) == 0
+def test_ctrl_c_inside_a_design_stores_nothing_of_it(kill_grid, tmp_path):
+    # a SIGINT landing while a study runs (from another thread, as a terminal's would):
+    # the study ends at its next step and its row, `interrupted`, is not stored
+    path, expected = kill_grid
+    store = tmp_path / "s.sqlite"
+    started = threading.Event()
+    import scaledskin.sweeps.workers as workers
+
+    real = workers.compute
+
+    def compute(task):
+        started.set()
+        return real(task)
+
+    def send():
+        started.wait(30)
+        time.sleep(0.01)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    sender = threading.Thread(target=send)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(workers, "compute", compute)
+        sender.start()
+        with pytest.raises(KeyboardInterrupt):
+            sweep(load_sweep(path), store, workers=0)
+    sender.join()
+    rows = _rows(store)
+    assert len(rows) < 40
+    assert all(r in expected for r in rows)  # no `interrupted` or `error` row
+
+
+def _ctrl_c_and_restart(path, expected, store, workers, target, extra, sig=signal.SIGINT):
+    """Start the sweep command, send ``sig`` once ``target`` rows are stored and ``extra``
+    seconds more have passed; then restart it. Returns the rows after the stop."""
+    # its own session: Ctrl-C at a terminal signals the whole process group (the workers
+    # too), as killpg does here; SIGTERM, as `kill` sends it, reaches the sweep alone
+    proc = subprocess.Popen(_cli("sweep", path, "--out", store, "--workers", workers,
+                                 "--quiet"), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    deadline = time.monotonic() + 90
+    while _count(store) < target and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    time.sleep(extra)
+    if sig == signal.SIGINT:
+        os.killpg(proc.pid, sig)
+    else:
+        proc.send_signal(sig)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, (out, err)
+    assert "interrupted" in err
+    stopped = _rows(store)
+    assert 0 < len(stopped) < 40  # the signal fell inside the sweep
+    assert all(r in expected for r in stopped)  # no `interrupted` or `error` row, no other
+    done = subprocess.run(_cli("sweep", path, "--out", store, "--workers", workers,
+                               "--quiet"), capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert f"{40 - len(stopped)} computed" in done.stdout  # nothing dropped
+    assert _rows(store) == expected
+    return stopped
+
+
+#: three seeded moments: a number of stored rows, then a delay (s) within a design
+MOMENTS = [(t, round(random.Random(20261221 + t).uniform(0.0, 0.05), 4))
+           for t in (3, 17, 31)]
+
+
+# the default run: the first moment in process (where the sweep used to carry on past a
+# Ctrl-C); the slow set: every moment, in process and with two workers
+@pytest.mark.parametrize("workers", [0, pytest.param(2, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("moment", [MOMENTS[0], pytest.param(MOMENTS[1], marks=pytest.mark.slow),
+                                    pytest.param(MOMENTS[2], marks=pytest.mark.slow)])
+def test_ctrl_c_exits_130_and_a_restart_gives_the_rows_of_one_run(kill_grid, tmp_path,
+                                                                   workers, moment):
+    path, expected = kill_grid
+    _ctrl_c_and_restart(path, expected, tmp_path / "s.sqlite", workers, *moment)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("workers", [0, 2])
+def test_sigterm_stops_a_sweep_as_ctrl_c_does(kill_grid, tmp_path, workers):
+    path, expected = kill_grid
+    _ctrl_c_and_restart(path, expected, tmp_path / "s.sqlite", workers, 5, 0.01,
+                        signal.SIGTERM)
 
 
 def test_workers_exit_when_the_sweep_is_killed(tmp_path):

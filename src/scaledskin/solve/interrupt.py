@@ -12,13 +12,15 @@ run side by side in threads each keep their own.
 from __future__ import annotations
 
 import math
+import signal
 import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
 
-__all__ = ["clear_stop", "exempt_from_budget", "request_stop", "stop_reason", "time_budget"]
+__all__ = ["clear_stop", "exempt_from_budget", "request_stop", "signalled", "signals_stop",
+           "stop_reason", "time_budget"]
 
 _SIGNALLED = threading.Event()
 #: (deadline on time.monotonic(), the budget in seconds as given) of the innermost budget
@@ -37,6 +39,36 @@ def request_stop() -> bool:
 def clear_stop() -> None:
     """Forget a stop request (before a new study: a stop ends every study until then)."""
     _SIGNALLED.clear()
+
+
+def signalled() -> bool:
+    """Whether a stop was asked (:func:`request_stop`) and not cleared since."""
+    return _SIGNALLED.is_set()
+
+
+@contextmanager
+def signals_stop() -> Iterator[None]:
+    """Within the block, SIGINT (Ctrl-C) and SIGTERM ask for a stop (:func:`request_stop`)
+    instead of raising where they land (inside a compiled kernel, which corrupts the call:
+    ``SystemError: ... returned a result with an exception set``); a second signal raises
+    ``KeyboardInterrupt`` at once. The handlers before the block come back after it, and a
+    stop asked before the block is forgotten. Only the main thread can take signals: in
+    any other thread the block changes nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        if request_stop():
+            raise KeyboardInterrupt
+
+    clear_stop()
+    before = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, previous in before.items():
+            signal.signal(sig, previous)
 
 
 @contextmanager

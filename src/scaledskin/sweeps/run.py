@@ -13,13 +13,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .._version import __version__
+from ..solve.interrupt import signalled, signals_stop
 from ..solve.status import Status
 from .record import Task
 from .spec import Point, SweepSpec, load_sweep, sweep_from_dict
 from .store import open_store
 from .workers import make_backend
 
-__all__ = ["SweepProgress", "SweepSummary", "commit", "sweep", "tasks_of"]
+__all__ = ["SweepInterrupted", "SweepProgress", "SweepSummary", "commit", "sweep",
+           "tasks_of"]
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,15 @@ class SweepSummary:
     computed: int
     failed: int
     store: Path
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep stopped by SIGINT or SIGTERM: ``computed`` of the ``todo`` designs were
+    committed; the rest (those in flight included) are computed by the next run."""
+
+    def __init__(self, computed: int, todo: int):
+        super().__init__(f"interrupted after {computed} of {todo} designs")
+        self.computed, self.todo = computed, todo
 
 
 def is_failure(status: str) -> bool:
@@ -100,6 +111,10 @@ def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int |
     ------
     StoreBusy
         Another sweep is writing to ``store``.
+    SweepInterrupted
+        SIGINT (Ctrl-C) or SIGTERM arrived (in the main thread, while the sweep ran): the
+        sweep stops at once, stores nothing computed after the signal, and a rerun
+        computes what is missing. A second signal raises ``KeyboardInterrupt`` at once.
     """
     if isinstance(spec, dict):
         spec = sweep_from_dict(spec)
@@ -107,7 +122,7 @@ def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int |
         spec = load_sweep(spec)
     points = spec.points()
     study = spec.study.to_dict()
-    with open_store(store, create=True) as db, db.lock():
+    with open_store(store, create=True) as db, db.lock(), signals_stop():
         stored = db.ids()
         tasks = tasks_of(points, study, stored)
         by_id = {t.id: t for t in tasks}
@@ -122,6 +137,11 @@ def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int |
             backend = make_backend(workers, scheduler)
             try:
                 for record in backend.run(tasks):
+                    if signalled():
+                        # a stop was asked: this row may be the signal's doing (a study
+                        # ended `interrupted`, a kernel broken `error`); it is computed
+                        # again on restart, never stored
+                        break
                     if not commit(db, record, by_id[record.id].design_json, study):
                         continue
                     done += 1
@@ -130,5 +150,7 @@ def sweep(spec: SweepSpec | str | Path | dict, store: str | Path, workers: int |
                         progress(SweepProgress(done, failed, backend.running, len(tasks),
                                                record.id, record.row["status"]))
             finally:
-                backend.close()
+                backend.close(abort=signalled())
+        if signalled():
+            raise SweepInterrupted(done, len(tasks))
         return SweepSummary(distinct, distinct - len(tasks), done, failed, Path(store))

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import threading
 import time
 from collections.abc import Iterable, Iterator
@@ -26,6 +27,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
 from .._version import __version__
+from ..solve.interrupt import signalled
 from .record import CRASHED, Record, Task, compute
 
 __all__ = ["DaskCluster", "InProcess", "LocalPool", "default_workers", "make_backend",
@@ -33,6 +35,8 @@ __all__ = ["DaskCluster", "InProcess", "LocalPool", "default_workers", "make_bac
 
 #: seconds to wait for a Dask scheduler to answer
 CONNECT_TIMEOUT = 30.0
+#: seconds between two looks at the stop flag while the designs in flight compute
+POLL = 0.2
 
 
 def default_workers() -> int:
@@ -56,12 +60,22 @@ class InProcess:
 
     def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
         for task in tasks:
+            if signalled():  # a stop was asked: no new design
+                return
             self.running = 1
             yield compute(task)
             self.running = 0
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
         pass
+
+
+def _worker_start(parent: int) -> None:
+    """A sweep worker leaves Ctrl-C to its parent (a terminal sends SIGINT to the whole
+    process group: a worker that took it would end its design ``interrupted`` or, inside a
+    compiled kernel, ``error``) and exits as soon as the parent is gone."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    watch_parent(parent)
 
 
 def watch_parent(parent: int) -> None:
@@ -90,7 +104,7 @@ class LocalPool:
     def _new_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers,
                                    mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=watch_parent, initargs=(os.getpid(),))
+                                   initializer=_worker_start, initargs=(os.getpid(),))
 
     def run(self, tasks: Iterable[Task]) -> Iterator[Record]:
         pending = list(tasks)[::-1]  # pop() from the end keeps the grid's order
@@ -109,7 +123,9 @@ class LocalPool:
                     task = pending.pop()
                     in_flight[self._pool.submit(self._function, task)] = task
             self.running = min(len(in_flight), self.workers)
-            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+            done, _ = wait(in_flight, timeout=POLL, return_when=FIRST_COMPLETED)
+            if signalled():  # a stop was asked: what is in flight is dropped, not stored
+                return
             broken = []
             for future in done:
                 task = in_flight.pop(future)
@@ -134,7 +150,17 @@ class LocalPool:
             alone = False
         self.running = 0
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Shut the pool down; ``abort``: end the designs in flight too (their workers
+        are terminated), so that a stopped sweep exits at once instead of waiting for them
+        at the interpreter's exit."""
+        if abort:
+            terminate = getattr(self._pool, "terminate_workers", None)  # Python >= 3.14
+            if terminate is not None:
+                terminate()
+            else:
+                for process in list(getattr(self._pool, "_processes", {}).values()):
+                    process.terminate()
         self._pool.shutdown(wait=False, cancel_futures=True)
 
 
@@ -149,6 +175,7 @@ class DaskCluster:
                                "pip install 'scaledskin[sweep]'") from None
         self.running = 0
         self._cores = None
+        self._futures: list = []
         try:
             self._client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
         except (OSError, ValueError, TypeError) as exc:
@@ -173,23 +200,35 @@ class DaskCluster:
         tasks = list(tasks)
         futures = {self._client.submit(compute, task, key=f"scaledskin-{task.id}", pure=False,
                                        retries=1): task for task in tasks}
+        self._futures = list(futures)
         remaining = len(futures)
-        for future in as_completed(futures, loop=self._client.loop):
-            remaining -= 1
-            self.running = min(remaining, self.cores)
-            task = futures[future]
-            try:
-                record = future.result()
-            except KilledWorker as exc:
-                record = _crashed(task, f"the Dask workers died on this design: {exc}")
-            except (FutureCancelledError, OSError) as exc:
-                raise RuntimeError(f"lost the Dask cluster ({type(exc).__name__}); the "
-                                   "finished designs are stored: run the sweep again") from None
-            future.release()
-            yield record
+        finished = as_completed(futures, loop=self._client.loop)
+        while remaining:
+            if signalled():  # a stop was asked: the futures left go with the client
+                return
+            batch = finished.next_batch(block=False)
+            if not batch:
+                time.sleep(POLL)
+                continue
+            for future in batch:
+                remaining -= 1
+                self.running = min(remaining, self.cores)
+                task = futures[future]
+                try:
+                    record = future.result()
+                except KilledWorker as exc:
+                    record = _crashed(task, f"the Dask workers died on this design: {exc}")
+                except (FutureCancelledError, OSError) as exc:
+                    raise RuntimeError(f"lost the Dask cluster ({type(exc).__name__}); the "
+                                       "finished designs are stored: run the sweep again"
+                                       ) from None
+                future.release()
+                yield record
         self.running = 0
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        if abort and self._futures:
+            self._client.cancel(self._futures, force=True)
         self._client.close()
 
 
