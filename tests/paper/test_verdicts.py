@@ -24,8 +24,11 @@ DESIGN = design_from_dict({"membrane": {"length": 50.0, "thickness": 1.4, "width
                                         "modulus": 4.5}})
 
 
-def mode(kind, at, u, stable, **barriers):
-    return Mode(kind, at, u, stable, stable, 1.0 if stable else -1.0, barriers, refined=True)
+def mode(kind, at, u, stable, slope=None, **barriers):
+    """A mode; ``slope``: whether F_T*'s slope there says stable (default: as ``stable``,
+    the descent's verdict; the two may disagree, and P9 needs both)."""
+    slope = stable if slope is None else slope
+    return Mode(kind, at, u, stable, slope, 1.0 if slope else -1.0, barriers, refined=True)
 
 
 def land(*modes, jam_at=None, stopped=False, contacts=0):
@@ -58,6 +61,10 @@ def test_p6_passes_on_the_bare_landscape():
     (land(mode("I", -0.19, 1.0, True), mode("II", 0.05, 2.0, False),
           mode("I", 0.19, 1.0, True)), "not at 0"),
     (land(mode("I", -0.19, 1.0, True), mode("II", 0.0, 2.0, False)), "1 found"),
+    (land(mode("I", -0.19, 1.0, True), mode("II", 0.0, 2.0, False),
+          mode("I", 0.19, 1.0, False)), "stable [True, False]"),
+    (land(mode("I", -0.19, 1.0, True), mode("II", 0.0, 2.0, False),
+          mode("I", -0.05, 1.0, True)), "on one side"),
 ])
 def test_p6_fails_where_the_landscape_is_not_the_bare_strips(result, words):
     verdict = p6_bare_landscape(result, TOL)
@@ -94,6 +101,13 @@ def test_p7_passes_where_the_intrados_rises_and_pushes_ii_toward_it():
     (fig6(six=land(mode("Ie", -0.18, 8.0, True), jam_at=-0.1)), "N_s=6: jammed"),
     # a failed N_s = 3 probe shows nothing, not "no contact"
     ({**fig6(), 3: land(stopped=True)}, "N_s=3: the probe stopped"),
+    ({5: fig6()[5], 6: fig6()[6]}, "N_s=3: missing"),
+    # the probe reached the mirror but met no Ii (a landscape that never bows that way)
+    (fig6(five=land(mode("Ie", -0.18, 3.0, True, right=3.0), mode("II", 0.02, 6.0, False))),
+     "N_s=5: Ie, Ii or II not found"),
+    # Ie unstable (and Ii too): Ie is not the more stable one
+    (fig6(six=land(mode("Ie", -0.18, 3.0, False), mode("II", 0.02, 6.0, False),
+                   mode("Ii", 0.19, 3.4, False))), "Ie not more stable than Ii"),
 ])
 def test_p7_fails_on_each_part_of_the_claim(results, words):
     verdict = p7_one_face(results, TOL)
@@ -126,6 +140,10 @@ def test_p8_passes_where_only_the_stiffest_jams_short_of_ii():
     # the others' probes stopped in the solver: no evidence that they do not jam
     ({3: land(ie(15.5), jam_at=-0.13), 9: land(ie(9.0), stopped=True)},
      "the probe stopped: N_s=9"),
+    # on Ie's side but at the centre: jammed at mode II, not around Ie
+    ({3: land(ie(15.5), jam_at=-0.001), 9: land(ie(9.0), mode("II", 0.0, 18.0, False),
+                                                mode("Ii", 0.17, 12.0, True))},
+     "not around Ie"),
     ({}, "no design"),
 ])
 def test_p8_fails_unless_the_stiffest_alone_jams_around_ie(results, words):
@@ -135,10 +153,12 @@ def test_p8_fails_unless_the_stiffest_alone_jams_around_ie(results, words):
 
 # --- P9: figure 9b -----------------------------------------------------------------------------
 
-def fig9b(two_stable=True, right_u=1.6, right_at=0.175):
+def fig9b(two_stable=True, right_u=1.6, right_at=0.175, two_at=0.0, two_slope=None,
+          right_stable=True):
     return land(mode("I", -0.175, 1.6, True, right=3.0), mode("II", -0.074, 4.6, False),
-                mode("II", 0.0, 3.3, two_stable, left=1.3, right=1.3),
-                mode("II", 0.073, 4.6, False), mode("I", right_at, right_u, True, left=3.0))
+                mode("II", two_at, 3.3, two_stable, slope=two_slope, left=1.3, right=1.3),
+                mode("II", 0.073, 4.6, False),
+                mode("I", right_at, right_u, right_stable, left=3.0))
 
 
 def test_p9_passes_on_a_symmetric_landscape_with_a_stable_ii():
@@ -149,6 +169,10 @@ def test_p9_passes_on_a_symmetric_landscape_with_a_stable_ii():
     (fig9b(two_stable=False), "mode II not stable"),
     (fig9b(right_u=1.9), "not symmetric"),
     (fig9b(right_at=0.21), "not symmetric"),
+    # the descent settles there but F_T*'s slope says unstable: not a stable mode II
+    (fig9b(two_slope=False), "mode II not stable"),
+    (fig9b(two_at=0.03), "not at the centre"),
+    (fig9b(right_stable=False), "the two mode I are not both stable"),
     (land(mode("I", -0.175, 1.6, True), jam_at=-0.1), "jammed"),
 ])
 def test_p9_fails_without_a_stable_ii_or_symmetry(result, words):
@@ -175,6 +199,8 @@ def test_p10_passes_where_the_barrier_rises_to_0_06_and_is_lost_at_0_09():
     ({0.02: ii(-1), 0.04: ii(1.5), 0.06: ii(1.0), 0.09: ii(-1)}, "does not rise"),
     ({0.02: ii(-1), 0.04: ii(1.0), 0.06: ii(1.5), 0.09: ii(0.5)}, "still stable at t*=0.09"),
     ({0.04: ii(1.0)}, "1 thicknesses"),
+    # a mode II unstable at every thickness: not the paper's stable II at 0.06
+    ({0.02: ii(-1), 0.04: ii(-1), 0.06: ii(-1), 0.09: ii(-1)}, "II not stable at t*=0.06"),
 ])
 def test_p10_fails_where_the_thickness_does_not_act_as_the_paper_says(results, words):
     verdict = p10_thickness(results)
@@ -197,3 +223,26 @@ def test_p11_fails_where_a_series_tunes_nothing(counts, words):
     gaps = {"d*=0.03": land(jam_at=0.1), "d*=0.05": ii(1.7), "d*=0.08": ii(-1)}
     verdict = p11_tuning(gaps, counts, TOL)
     assert not verdict.agreed and words in verdict.why
+
+
+def test_p11_judges_the_gap_series_too():
+    counts = {"N_s=2": ii(-1), "N_s=3": ii(0.8), "N_s=4": ii(1.2)}
+    flat = {"d*=0.03": ii(1.0), "d*=0.05": ii(1.05), "d*=0.08": ii(1.02)}
+    verdict = p11_tuning(flat, counts, TOL)
+    assert not verdict.agreed and "gap: the barriers do not change" in verdict.why
+    one = {"d*=0.03": land(jam_at=0.1), "d*=0.05": ii(1.7), "d*=0.08": land(jam_at=0.1)}
+    verdict = p11_tuning(one, counts, TOL)
+    assert not verdict.agreed and "gap: 1 of 3 designs reach mode II" in verdict.why
+
+
+@pytest.mark.slow  # 26 mutants, a pytest run each: about a minute
+def test_no_check_of_the_verdicts_can_be_deleted_with_these_tests_green():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    tool = Path(__file__).resolve().parents[2] / "docs" / "tools" / "verdict_mutations.py"
+    run = subprocess.run([sys.executable, str(tool)], capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "0 of the checks can be deleted" in run.stdout
