@@ -4,7 +4,8 @@
 
 Every landscape design of `scaledskin reproduce` is probed with both limits switched off
 (`inf`); along the sweep across, from the start mode I to the mirrored one (or to where the
-solver stops), the largest membrane strain and bond stress are recorded. A design jams by a
+solver stops), the largest membrane strain and bond stress are recorded (the start compression's
+states included). A design jams by a
 limit exactly when that largest value exceeds it: the table gives the values at which each
 verdict changes, the figure sets them against the defaults.
 """
@@ -46,7 +47,7 @@ DESIGNS = {
 
 def largest_to_the_mirror(design, steps):
     """(largest strain, largest bond stress*, reached the mirror, status, II verdict without
-    limits) along the sweep across, limits off."""
+    limits) along the start compression and the sweep across, limits off."""
     free = scaledskin.design_from_dict({**design.to_dict(),
                                         "limits": {"membrane_strain": math.inf,
                                                    "bond_stress_star": math.inf}})
@@ -54,6 +55,13 @@ def largest_to_the_mirror(design, steps):
     model, n = result.model, result.model.n_dof
     t0 = result.start.mid_deflection[-1] / design.membrane.length
     strain = stress = 0.0
+    # the start compression is on the way too (a design whose compression locks, by the
+    # crushed-chord guard with the limits off, never starts its probe)
+    start = result.start
+    for q in start.states:
+        values = limit_values(start.model, q, evaluate(start.model, q, True))
+        strain = max(strain, values["membrane_strain"])
+        stress = max(stress, values["bond_stress_star"])
     for i, t in enumerate(result.delta_T_star):
         on_the_way = result.branch[i] == 1 and (t + t0) * np.sign(t0) >= -1e-9
         if not on_the_way:
@@ -87,6 +95,7 @@ def main(figure: str) -> None:
     y = np.arange(len(rows))
     a.barh(y, [r[1] for r in rows], color="C0")
     a.axvline(defaults.membrane_strain, color="C3", ls="--", label="default limit")
+    a.set_xscale("symlog", linthresh=0.1)  # fig. 10c N_s = 2 stretches a gap by 24
     a.set_xlabel("largest membrane strain to the mirrored mode I")
     a.set_yticks(y, [r[0] for r in rows], fontsize=8)
     a.legend(fontsize=8)

@@ -149,20 +149,35 @@ PREVIOUS = ("compress", EXPERIMENT, "--to", "2", "--steps", "20", "--profile-at"
             "--quiet")
 
 
-def _kill_trial(tmp_path: Path, seed: int, signum: int) -> str:
+def _kill_trial(tmp_path: Path, seed: int, signum: int, within: float) -> tuple[str, bool]:
+    """Kill a run ``within`` a seeded fraction of a second after its write phase began
+    (the previous run's summary removed: :func:`scaledskin.face.io._begin` removes it
+    first), not at a moment of the clock: the compute phase's length varies with the
+    machine. Returns what the folder shows, and whether the signal landed while the run
+    was writing (alive, its own summary not yet there)."""
     out = tmp_path / f"o{seed}"
     assert run(*PREVIOUS, "--out", out).exit_code == 0
     proc = cli("compress", EXPERIMENT, "--to", "6", "--steps", "300", "--out", out, "--quiet")
-    time.sleep(random.Random(seed).uniform(0.8, 2.4))  # the run takes about 2 s
+    deadline = time.monotonic() + 120
+    while (out / "summary.json").exists() and proc.poll() is None:
+        assert time.monotonic() < deadline, "the run never began to write"
+        time.sleep(0.001)
+    time.sleep(random.Random(seed).uniform(0.0, within))
+    writing = proc.poll() is None and not (out / "summary.json").exists()
     proc.send_signal(signum)
     _, stderr = proc.communicate(timeout=120)
     assert "Traceback" not in stderr, stderr
-    return check_folder(out)
+    return check_folder(out), writing
 
 
 @pytest.mark.parametrize("seed", [1, 2])
-def test_sigkill_at_any_moment_leaves_no_lie_on_disk(tmp_path, seed):
-    _kill_trial(tmp_path, seed, signal.SIGKILL)
+def test_sigkill_in_the_write_phase_leaves_no_lie_on_disk(tmp_path, seed):
+    # within 20 ms of the write phase's start (it lasts about 0.9 s on 2 cores: the
+    # figures): the kill lands mid-write, and the folder holds no summary (this run's is
+    # written last, the previous run's went first) and only whole files
+    shown, writing = _kill_trial(tmp_path, seed, signal.SIGKILL, 0.02)
+    assert writing
+    assert shown == "no summary"
 
 
 def test_sigint_ends_interrupted_and_the_folder_shows_this_run(tmp_path):
@@ -179,12 +194,21 @@ def test_sigint_ends_interrupted_and_the_folder_shows_this_run(tmp_path):
 
 
 @pytest.mark.slow
-def test_twenty_kills_at_random_moments(tmp_path):
+def test_twenty_kills_at_random_moments_of_the_write_phase(tmp_path):
     # SIGINT is left to the test above, at a moment after start-up: during Python's own
-    # imports (the first second) Ctrl-C ends in Python's KeyboardInterrupt traceback
-    shown = [_kill_trial(tmp_path, seed, random.Random(seed).choice(
-        [signal.SIGKILL, signal.SIGTERM])) for seed in range(100, 120)]
-    print("\nkill trials, what the folder showed:", {s: shown.count(s) for s in set(shown)})
+    # imports (the first second) Ctrl-C ends in Python's KeyboardInterrupt traceback.
+    # A kill within 0.8 s of the write phase's start may also come after its end (a whole
+    # new folder): at least half must land inside it
+    trials = [_kill_trial(tmp_path, seed, random.Random(seed).choice(
+        [signal.SIGKILL, signal.SIGTERM]), 0.8) for seed in range(100, 120)]
+    landed = sum(writing for _, writing in trials)
+    shown = [s for s, _ in trials]
+    print(f"\nkill trials: {landed} of {len(trials)} in the write phase; the folder showed",
+          {s: shown.count(s) for s in set(shown)})
+    assert landed >= len(trials) // 2
+    # a kill mid-write never leaves the previous run's folder or a summary of this run's
+    # half-written files (check_folder asserts the latter for every trial)
+    assert not any(s.startswith("to=2") for s, writing in trials if writing)
 
 
 def test_two_runs_into_one_folder_one_is_refused(tmp_path):
