@@ -143,17 +143,18 @@ def test_side_contacts_sharp_and_flat(top, move):
     assert contacts and {c.bodies for c in contacts} == {(0, 1)}
 
 
-@pytest.mark.parametrize("moves", [
-    {"b3": (-0.7, 0.1, 0.02)},  # top and bottom scales of 2-3 both pressed together
-    {"b1": (0, 0, -0.1), "b2": (0, 0, 0.1)},  # top scales close
-    {"b1": (0, 0, 0.1), "b2": (0, 0, -0.1), "b4": (-0.6, 0.0, 0.03)},  # bottoms close, too
+@pytest.mark.parametrize("moves, polygons", [
+    # the shift presses both the bottom (polygon 0) and the top (1) scales of 2-3 together
+    ({"b3": (-0.7, 0.1, 0.02)}, {(0, 0), (1, 1)}),
+    # turning 1 and 2 toward each other closes their top scales only
+    ({"b1": (0, 0, -0.1), "b2": (0, 0, 0.1)}, {(1, 1)}),
+    # turned the other way their bottoms close, and 4 shifted into 3 presses both faces
+    ({"b1": (0, 0, 0.1), "b2": (0, 0, -0.1), "b4": (-0.6, 0.0, 0.03)}, {(0, 0), (1, 1)}),
 ])
-def test_two_faced_design(both, moves):
+def test_two_faced_design(both, moves, polygons):
     assert len(both.rigid_bodies[0].polygons) == 2
     _, _, contacts = assert_matches_reference(both, moved(both, **moves))
-    assert contacts
-    if "b3" in moves:  # geometry: the shift presses both the bottom (0) and top (1) scales
-        assert {(c.record.poly_a, c.record.poly_b) for c in contacts} == {(0, 0), (1, 1)}
+    assert {(c.record.poly_a, c.record.poly_b) for c in contacts} == polygons
 
 
 @pytest.mark.parametrize("face", ["top", "both"])

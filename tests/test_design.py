@@ -79,14 +79,24 @@ def test_design_error_is_a_value_error_and_exported():
 
 
 @pytest.mark.parametrize(
+    ("data", "key"),
+    [
+        (design(membrane_without("modulus")), "`membrane.modulus`"),
+        (design(membrane_without("length")), "`membrane.length`"),
+        ({}, "`membrane`"),
+        (design(scales=[group(drop=("face",))]), "`scales.0.face`"),
+        (design(scales=[group(drop=("thickness",))]), "`scales.0.thickness`"),
+    ],
+)
+def test_missing_field_error_names_key_and_fix(data, key):
+    message = error_of(data)
+    assert key in message
+    assert "add it" in message
+
+
+@pytest.mark.parametrize(
     ("data", "key", "value", "fix"),
     [
-        # missing keys
-        (design(membrane_without("modulus")), "`membrane.modulus`", None, "add it"),
-        (design(membrane_without("length")), "`membrane.length`", None, "add it"),
-        ({}, "`membrane`", None, "add it"),
-        (design(scales=[group(drop=("face",))]), "`scales.0.face`", None, "add it"),
-        (design(scales=[group(drop=("thickness",))]), "`scales.0.thickness`", None, "add it"),
         # wrong types
         (design(membrane_with(length="fifty")), "`membrane.length`", "'fifty'", "give a number"),
         (design(membrane_with(width=[1.0])), "`membrane.width`", "[1.0]", "give a number"),
@@ -133,8 +143,7 @@ def test_design_error_is_a_value_error_and_exported():
 def test_field_error_names_key_value_and_fix(data, key, value, fix):
     message = error_of(data)
     assert key in message
-    if value is not None:
-        assert value in message
+    assert value in message
     assert fix in message
 
 

@@ -76,8 +76,9 @@ def test_compression_csv(strip_run):
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     # one row per converged state, from delta_L = 0 to --to
     assert len(rows) == summary["converged_states"]
-    if summary["step_cuts"] == 0:
-        assert len(rows) == STEPS + 1
+    # the bare strip's compression needs no cut: exactly the requested steps and the start
+    assert summary["step_cuts"] == 0
+    assert len(rows) == STEPS + 1
     assert all(len(row) == len(header) for row in rows)
     col = {name: [row[i] for row in rows] for i, name in enumerate(header)}
     assert col["delta_L"][0] == 0.0

@@ -15,13 +15,7 @@ pytestmark = [pytest.mark.cli, pytest.mark.slow]
 
 #: exit codes of the README: converged or jammed, stopped, bad input, interrupted
 EXIT_CODES = {0, 1, 2, 130}
-COUNTS: collections.Counter = collections.Counter()
-
-
-@settings(max_examples=36, deadline=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
-@given(design=designs())
-def test_generated_design_files_through_the_cli(tmp_path_factory, design):
+def _run(tmp_path_factory, design, counts):
     folder = tmp_path_factory.mktemp("cli_fuzz")
     path = folder / "design.toml"
     path.write_text(toml_text(design), encoding="utf-8")
@@ -31,17 +25,29 @@ def test_generated_design_files_through_the_cli(tmp_path_factory, design):
              "--steps", "5", "--max-seconds", "40", "--out", str(folder / "out"), "--quiet"],
             capture_output=True, text=True, timeout=60)
     except subprocess.TimeoutExpired:
-        COUNTS["hang"] += 1
+        counts["hang"] += 1
         raise
-    COUNTS[f"exit {run.returncode}"] += 1
+    counts[f"exit {run.returncode}"] += 1
     assert "Traceback" not in run.stderr, run.stderr
     assert run.returncode in EXIT_CODES, run.stderr
-    if run.returncode == 2:
-        assert run.stderr.startswith("scaledskin: "), run.stderr  # a message, not a crash
+    # whatever the outcome, what goes to stderr is the tool's own messages (bad input,
+    # exit 2, always says why), never a crash's output
+    lines = run.stderr.splitlines()
+    assert all(line.startswith(("scaledskin: ", "  ")) for line in lines if line), run.stderr
+    assert lines or run.returncode != 2
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _print_the_counts():
-    """Shown with ``-s`` once the module's generated files have run."""
-    yield
-    print("\ncommand-line runs of generated design files:", dict(COUNTS))
+def test_generated_design_files_through_the_cli(tmp_path_factory):
+    counts: collections.Counter = collections.Counter()
+
+    @settings(max_examples=36, deadline=None, derandomize=True, database=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+    @given(design=designs())
+    def generated(design):
+        _run(tmp_path_factory, design, counts)
+
+    generated()
+    print("\ncommand-line runs of generated design files:", dict(counts))
+    # the files reached both kinds of answer: refused input and a study that ran
+    assert counts["exit 2"] > 0
+    assert counts["exit 0"] > 0
