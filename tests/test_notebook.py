@@ -22,7 +22,10 @@ def executed(tmp_path_factory):
     folder = tmp_path_factory.mktemp("notebook")
     shutil.copy(ROOT / "examples" / "paper_experiment.toml", folder)
     notebook = nbformat.read(ROOT / "examples" / "notebook.ipynb", as_version=4)
+    # allow_errors: a cell that raises is kept with its error output (and the cells after
+    # it run), so the test below sees every error instead of the first one aborting here
     client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
+                                     allow_errors=True,
                                      resources={"metadata": {"path": str(folder)}})
     client.execute()
     return notebook, folder
@@ -54,3 +57,15 @@ def test_the_results_are_tables_and_one_line_reprs(executed):
     assert any(t.startswith("<LandscapeResult") for t in texts)
     summary = json.loads((folder / "notebook_out" / "compression" / "summary.json").read_text())
     assert summary["status"] == "converged" and "states.npz" in summary["files"]
+
+
+def test_the_last_cell_finds_fig_9bs_stable_mode_ii(executed):
+    # the notebook's closing point, the paper's figure 9b (P9): scales on both faces hold a
+    # stable mode II near delta_T* = 0
+    notebook, _ = executed
+    last = _code_cells(notebook)[-1]
+    assert "normalised_design(3, 0.04, gap_star=0.05, face=\"both\")" in last.source
+    shown = [o["data"]["text/plain"] for o in last.outputs if o.output_type == "execute_result"]
+    assert len(shown) == 1
+    assert shown[0].endswith("'stable')"), shown[0]
+    assert "Mode(kind='II'" in shown[0]
