@@ -183,9 +183,16 @@ def test_sigkill_in_the_write_phase_leaves_no_lie_on_disk(tmp_path, seed):
 def test_sigint_ends_interrupted_and_the_folder_shows_this_run(tmp_path):
     out = tmp_path / "o"
     assert run(*PREVIOUS, "--out", out).exit_code == 0
+    lock = out / ".scaledskin.lock"
+    assert not lock.exists()  # the previous run removed its own
     proc = cli("compress", EXPERIMENT, "--to", "6", "--steps", "100000", "--out", out,
                "--quiet")
-    time.sleep(4.0)  # imports and compiled kernels loaded, steps under way
+    # the folder's lock is taken once the command has started and checked its input, with
+    # its signal handlers in place: from then on a Ctrl-C is the study's to answer
+    deadline = time.monotonic() + 60
+    while not lock.exists() and proc.poll() is None:
+        assert time.monotonic() < deadline, "the run never took its folder"
+        time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr

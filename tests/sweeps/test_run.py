@@ -137,6 +137,52 @@ def test_two_sweeps_into_one_store_at_once_refuse_clearly(tmp_path):
             sweep(load_sweep(path), store, workers=0)
 
 
+#: the sweep command, with the store's seam set: at the N-th commit (N from the
+#: environment), between the row's write and the curves', it marks a file and waits
+INSIDE_PUT_RUNNER = """
+import os, sys, time
+import scaledskin.sweeps.store as store
+seen = []
+def inside(design_id):
+    seen.append(design_id)
+    if len(seen) == int(os.environ["KILL_AT_PUT"]):
+        open(os.environ["KILL_MARK"], "w").write(design_id)
+        time.sleep(60)
+store.INSIDE_PUT = inside
+from scaledskin.face.cli import main
+sys.argv[0] = "scaledskin"
+main()
+"""
+
+
+@pytest.mark.parametrize("at", [pytest.param(1, marks=pytest.mark.slow), 7])
+def test_a_kill_inside_a_commit_leaves_neither_half_of_it(kill_grid, tmp_path, at):
+    # synchronised on the transaction (a kill at a random moment lands there about 3 % of
+    # the time): the row is written, the curves are not; SIGKILL; the store must hold
+    # neither (one transaction), and a restart completes it
+    path, expected = kill_grid
+    store, mark = tmp_path / "s.sqlite", tmp_path / "mark"
+    env = {**os.environ, "KILL_AT_PUT": str(at), "KILL_MARK": str(mark)}
+    proc = subprocess.Popen([sys.executable, "-c", INSIDE_PUT_RUNNER, "sweep", str(path),
+                             "--out", str(store), "--workers", "0", "--quiet"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not mark.exists() and proc.poll() is None:
+        assert time.monotonic() < deadline
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    killed = mark.read_text()
+    rows = _rows(store)  # every row read back has its curves (the digest reads them)
+    assert len(rows) == at - 1
+    assert killed not in {r["id"] for r in rows}
+    assert all(r in expected for r in rows)
+    done = subprocess.run(_cli("sweep", path, "--out", store, "--workers", 0, "--quiet"),
+                          capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert _rows(store) == expected
+
+
 @pytest.fixture(scope="module")
 def kill_grid(tmp_path_factory):
     """The 40-design grid and the rows of one uninterrupted in-process run of it."""

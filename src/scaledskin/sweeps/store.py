@@ -25,6 +25,7 @@ import fcntl
 import json
 import os
 import sqlite3
+from collections.abc import Callable
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -66,6 +67,11 @@ class Entry:
     row: dict
     design: dict | None
     study: dict
+
+
+#: called inside :meth:`Store.put`'s transaction, between its two writes (the row and the
+#: curves), when set: a seam for the tests that kill a sweep exactly there (None: nothing)
+INSIDE_PUT: Callable[[str], None] | None = None
 
 
 class Store:
@@ -113,6 +119,8 @@ class Store:
                  datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")))
             if cursor.rowcount == 0:
                 return False
+            if INSIDE_PUT is not None:
+                INSIDE_PUT(record.id)
             self._db.execute("INSERT INTO curves VALUES (?, ?)", (record.id, record.curves))
         return True
 
