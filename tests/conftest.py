@@ -19,6 +19,16 @@ if os.environ.get("CI"):
 PAPER_STRIP = {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}
 
 
+@pytest.fixture(autouse=True)
+def _no_stop_left_behind():
+    """A stop request is per process: one left set by a test (one that failed half way,
+    say) would end every later study of the run ``interrupted``."""
+    yield
+    from scaledskin.solve.interrupt import clear_stop
+
+    clear_stop()
+
+
 @pytest.fixture
 def paper_strip():
     """The bare polyurethane strip of the paper (mm, N, MPa)."""

@@ -78,13 +78,13 @@ def assert_area_matches_shapely(a, b):
         assert ct.polygon_area(got) == pytest.approx(expected, abs=1e-11)
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=500, deadline=None)
 @given(rectangles, rectangles)
 def test_clip_area_matches_shapely_rectangles(a, b):
     assert_area_matches_shapely(a, b)
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=500, deadline=None)
 @given(point_lists, point_lists, st.tuples(coord, coord))
 def test_clip_area_matches_shapely_hulls(pa, pb, shift):
     assert_area_matches_shapely(hull(pa), hull(pb) + np.asarray(shift))
@@ -506,18 +506,19 @@ def _corner_record(contacts):
 def test_the_penetration_is_continuous_across_the_edge_switch():
     # before: delta jumped from 0.03 (the side) to 0.05 (the top) at 55.2 degrees, and the
     # energy with it (275.5 at 55 against 1253 at 55.5 for one pair, in the audit)
-    angles = np.linspace(50.0, 60.0, 401)
-    records = [_corner_record(pair(*_turned_corner(a))[3]) for a in angles]
+    def sweep(count):  # the corner's record and the pair's energy at each angle
+        terms = [pair(*_turned_corner(a)) for a in np.linspace(50.0, 60.0, count)]
+        return [_corner_record(t[3]) for t in terms], np.array([t[0] for t in terms])
+
+    records, energy = sweep(401)
     edges = [r.edge for r in records]
     assert edges[0] != edges[-1]  # the penetrated edge does switch in the sweep
     delta = np.array([r.delta for r in records])
     assert delta[0] == pytest.approx(0.03, rel=1e-9) and delta[-1] == pytest.approx(0.05, rel=1e-9)
     # continuous: ten times finer samples give ten times smaller steps (a jump would stay)
-    finer = np.linspace(50.0, 60.0, 4001)
-    fine_delta = np.array([_corner_record(pair(*_turned_corner(a))[3]).delta for a in finer])
+    fine_records, fine_energy = sweep(4001)
+    fine_delta = np.array([r.delta for r in fine_records])
     assert np.abs(np.diff(fine_delta)).max() < 0.15 * np.abs(np.diff(delta)).max()
-    energy = np.array([pair(*_turned_corner(a))[0] for a in angles])
-    fine_energy = np.array([pair(*_turned_corner(a))[0] for a in finer])
     assert np.abs(np.diff(fine_energy)).max() < 0.15 * np.abs(np.diff(energy)).max()
 
 

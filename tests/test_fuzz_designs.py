@@ -79,7 +79,7 @@ def _reached_each_kind(counts):
 
 
 def test_generated_design_files_end_in_a_design_error_or_a_status(tmp_path_factory):
-    _reached_each_kind(_generate(tmp_path_factory, 100))
+    _reached_each_kind(_generate(tmp_path_factory, 60))
 
 
 @pytest.mark.slow

@@ -82,15 +82,19 @@ def test_signals_stop_turns_sigint_into_a_request_and_restores_the_handler():
 
     from scaledskin.solve.interrupt import signalled, signals_stop
 
+    before = signal.getsignal(signal.SIGINT)  # another test's command may have set one
     request_stop()  # a stop asked before the block is forgotten by it
-    with signals_stop():
-        assert not signalled()
-        os.kill(os.getpid(), signal.SIGINT)
-        assert signalled()  # no KeyboardInterrupt: a flag
-        with pytest.raises(KeyboardInterrupt):
-            os.kill(os.getpid(), signal.SIGINT)  # the second: at once
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
-    clear_stop()
+    try:
+        with signals_stop():
+            assert not signalled()
+            os.kill(os.getpid(), signal.SIGINT)
+            assert signalled()  # no KeyboardInterrupt: a flag
+            with pytest.raises(KeyboardInterrupt):
+                os.kill(os.getpid(), signal.SIGINT)  # the second: at once
+        assert signal.getsignal(signal.SIGINT) is before
+        assert not signalled()  # answered by the block's owner: the next study runs
+    finally:
+        clear_stop()  # a stop left set would end every later study in this process
 
 
 @pytest.mark.parametrize("seconds", [0, -1.0, float("nan"), "10"])

@@ -159,7 +159,7 @@ main()
 def test_a_kill_inside_a_commit_leaves_neither_half_of_it(kill_grid, tmp_path, at):
     # synchronised on the transaction (a kill at a random moment lands there about 3 % of
     # the time): the row is written, the curves are not; SIGKILL; the store must hold
-    # neither (one transaction), and a restart completes it
+    # neither (one transaction). (A restart completing the rows: the Ctrl-C tests.)
     path, expected = kill_grid
     store, mark = tmp_path / "s.sqlite", tmp_path / "mark"
     env = {**os.environ, "KILL_AT_PUT": str(at), "KILL_MARK": str(mark)}
@@ -177,10 +177,6 @@ def test_a_kill_inside_a_commit_leaves_neither_half_of_it(kill_grid, tmp_path, a
     assert len(rows) == at - 1
     assert killed not in {r["id"] for r in rows}
     assert all(r in expected for r in rows)
-    done = subprocess.run(_cli("sweep", path, "--out", store, "--workers", 0, "--quiet"),
-                          capture_output=True, text=True, timeout=180)
-    assert done.returncode == 0, done.stderr
-    assert _rows(store) == expected
 
 
 @pytest.fixture(scope="module")
@@ -204,14 +200,15 @@ def test_ctrl_c_between_designs_stops_the_sweep_and_stores_only_what_finished(
         if progress.done == 2:
             os.kill(os.getpid(), signal.SIGINT)
 
+    before = signal.getsignal(signal.SIGINT)  # another test's command may have set one
     with pytest.raises(KeyboardInterrupt) as stopped:
         sweep(load_sweep(path), store, workers=0, progress=after)
     assert (stopped.value.computed, stopped.value.todo) == (2, 40)
     rows = _rows(store)
     assert {r["id"] for r in rows} == {p.id for p in load_sweep(path).points()[:2]}
     assert all(r in expected for r in rows)
-    # the sweep's handlers are gone with it: Ctrl-C raises again where it lands
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # the sweep's handlers are gone with it
+    assert signal.getsignal(signal.SIGINT) is before
 
 
 def test_ctrl_c_inside_a_design_stores_nothing_of_it(kill_grid, tmp_path):

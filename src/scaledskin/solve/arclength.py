@@ -74,7 +74,10 @@ class ArcResult(NamedTuple):
 
 def parameter_rate(problem: Problem, q: np.ndarray, t: float) -> np.ndarray:
     """``d g_free / d t`` at ``(q, t)``, (m,): the central difference of the gradient
-    along the prescription, with step ``RATE_STEP tau``."""
+    along the prescription, with step ``RATE_STEP tau``. (A forward difference from the
+    corrector's own gradient saves an evaluation but was measured to lose the crushed-chord
+    lock of ten close scales without limits: 915 states to the step budget instead of a
+    jam; the stiff element's gradient is too curved in ``t`` for a one-sided difference.)"""
     h = RATE_STEP * problem.parameter_scale
     plus = problem.evaluate(problem.prescribe(q, t + h), False).gradient[problem.free]
     minus = problem.evaluate(problem.prescribe(q, t - h), False).gradient[problem.free]
@@ -168,9 +171,9 @@ def corrector(problem: Problem, q_pred: np.ndarray, t_pred: float,
     tolerance = settings.residual_tolerance
     residual = np.inf
     iterations = min(settings.max_iterations, CORRECTOR_ITERATIONS)
+    ev = problem.evaluate(q, True)
     with np.errstate(all="ignore"):
         for iteration in range(iterations + 1):
-            ev = problem.evaluate(q, True)
             level, residual, _ = _measures(ev.gradient, problem.is_free, free, scale,
                                            problem.energy_scale, q, _NO_DIAGONAL, tolerance)
             if not (np.isfinite(residual) and np.isfinite(ev.energy)):
@@ -192,7 +195,7 @@ def corrector(problem: Problem, q_pred: np.ndarray, t_pred: float,
                 return ArcResult(q, t, ev, True, iteration, residual)
             if size > MAX_STEP:  # a near-singular bordered matrix: keep the step physical
                 dq, dt = dq * (MAX_STEP / size), dt * (MAX_STEP / size)
-            q, t = _backtrack(problem, q, t, dq, dt, residual, level, settings)
+            q, t, ev = _backtrack(problem, q, t, dq, dt, residual, level, settings)
     return ArcResult(q, t, ev, False, iterations, residual)
 
 
@@ -201,26 +204,29 @@ def _backtrack(problem, q, t, dq, dt, residual, level, settings):
     scaled residual up by more than :data:`BLOW_UP` (a stiff contact met within the step:
     its full Newton step lands deep in a penetration); else the full step, as Newton
     takes it (the residual of a converging Newton iteration need not fall monotonically
-    in the largest component). Trials evaluate the gradient only (the bordered system is
-    not an energy minimisation, so the residual is the merit)."""
+    in the largest component). The residual is the merit (the bordered system is not an
+    energy minimisation). Returns ``(q, t, evaluation)``: each trial is evaluated with
+    its tangent, which the corrector's next iteration needs at the accepted one (a trial
+    is seldom rejected, so this saves an evaluation per iteration)."""
     free = problem.free
     step, best = 1.0, None
     for _ in range(BACKTRACKS + 1):
         trial = q.copy()
         trial[free] += step * dq
         trial = problem.prescribe(trial, t + step * dt)
-        gradient = problem.evaluate(trial, False).gradient
-        value = scaled_residual(gradient, free, problem.scale, level)
+        ev = problem.evaluate(trial, True)
+        value = scaled_residual(ev.gradient, free, problem.scale, level)
         if np.isfinite(value) and value <= BLOW_UP * residual:
-            return trial, t + step * dt
+            return trial, t + step * dt, ev
         if np.isfinite(value) and (best is None or value < best[0]):
-            best = (value, trial, t + step * dt)
+            best = (value, trial, t + step * dt, ev)
         step *= 0.5
     if best is None:
         trial = q.copy()
         trial[free] += dq
-        return problem.prescribe(trial, t + dt), t + dt
-    return best[1], best[2]
+        trial = problem.prescribe(trial, t + dt)
+        return trial, t + dt, problem.evaluate(trial, True)
+    return best[1], best[2], best[3]
 
 
 #: a corrector step is cut where it multiplies the scaled residual by more than this...

@@ -52,8 +52,9 @@ def signals_stop() -> Iterator[None]:
     instead of raising where they land (inside a compiled kernel, which corrupts the call:
     ``SystemError: ... returned a result with an exception set``); a second signal raises
     ``KeyboardInterrupt`` at once. The handlers before the block come back after it, and a
-    stop asked before the block is forgotten. Only the main thread can take signals: in
-    any other thread the block changes nothing."""
+    stop asked before the block, or within it, is forgotten as it ends (the block's owner
+    has answered it; a study run next is not stopped). Only the main thread can take
+    signals: in any other thread the block changes nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -69,6 +70,7 @@ def signals_stop() -> Iterator[None]:
     finally:
         for sig, previous in before.items():
             signal.signal(sig, previous)
+        clear_stop()
 
 
 @contextmanager

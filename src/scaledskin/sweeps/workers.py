@@ -126,6 +126,8 @@ class LocalPool:
             done, _ = wait(in_flight, timeout=POLL, return_when=FIRST_COMPLETED)
             if signalled():  # a stop was asked: what is in flight is dropped, not stored
                 return
+            if not done:  # nothing finished yet (the suspect run alone is still alone)
+                continue
             broken = []
             for future in done:
                 task = in_flight.pop(future)
