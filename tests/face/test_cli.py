@@ -349,8 +349,8 @@ def test_landscape_whose_probe_jams_writes_its_files_and_exits_0(tmp_path):
     run = CliRunner().invoke(main, ["landscape", str(design), "--out", str(out), "--steps", "16",
                                     "--quiet"], catch_exceptions=False)
     assert run.exit_code == 0, run.output
-    status = run.stdout.split(" ", 1)[0]
-    assert status == "jammed" and "(jammed)" in run.stdout
+    status = run.stdout.split(":", 1)[0]
+    assert status == "jammed" and "(jammed)" not in run.stdout  # said once, not twice
     assert run.stderr.startswith("scaledskin: landscape jammed, a verdict on the design: ")
     summary = json.loads((out / "modes.json").read_text(encoding="utf-8"))
     assert summary["jammed"] is True and summary["status"] == status
@@ -396,7 +396,11 @@ def test_sigterm_ends_a_compression_as_interrupted_with_its_files(tmp_path):
                              str(ROOT / "examples" / "paper_experiment.toml"), "--to", "6",
                              "--steps", "100000", "--out", str(out), "--quiet"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)  # imports, compiled kernels loaded, some steps taken
+    # the folder's lock is taken with the signal handlers in place, as the study starts
+    deadline = time.monotonic() + 60
+    while not (out / ".scaledskin.lock").exists() and proc.poll() is None:
+        assert time.monotonic() < deadline, "the run never took its folder"
+        time.sleep(0.01)
     proc.send_signal(signal.SIGTERM)
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr

@@ -273,7 +273,8 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
                               max_seconds=max_seconds, allow_large=allow_large,
                               progress=_advance(bar)))
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({m.verdict})" for m in result.modes)
-    click.echo(f"{result.status}{' (jammed)' if result.jammed else ''}: modes {modes or 'none'}; "
+    jam = " (jammed)" if result.jammed and result.status != "jammed" else ""
+    click.echo(f"{result.status}{jam}: modes {modes or 'none'}; "
                f"files in {out}")
     _fail_unless_converged("landscape", result)
 

@@ -190,7 +190,7 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
         budget.spend(first)
         if not first.converged:
             status = Status.DIVERGED if first.finite else Status.NONFINITE
-            return end(status, f"no equilibrium at the start t = {targets[0]:.6g}")
+            return end(status, f"no equilibrium at the start {problem.where(targets[0])}")
         points.append(PathPoint(float(targets[0]), first.q, first.evaluation,
                                 first.iterations, _is_stable(first),
                                 _contact_count(first.evaluation)))
@@ -216,11 +216,11 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             t = points[-1].t + h
             if t == points[-1].t:  # cut below round-off: the path cannot advance
                 return end(Status.DIVERGED, f"the step fell below round-off near "
-                           f"t = {t:.6g} after {state['cuts']} step cuts")
+                           f"{problem.where(t)} after {state['cuts']} step cuts")
             predicted = _predict(history, t, settings.predictor)
             result = _solve(problem, predicted, t, settings)
             if not budget.spend(result):
-                return end(Status.STEP_LIMIT, f"step budget spent near t = {t:.6g} "
+                return end(Status.STEP_LIMIT, f"step budget spent near {problem.where(t)} "
                            f"({settings.max_solves_per_step} solves per step)")
             if result.converged and _flipped(problem, points[-1].q, result, settings):
                 # a bifurcation crossed inside this one step, and Newton's descent left it on
@@ -251,7 +251,7 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                            f" (the step fell below {SHORTEST_STEP:g} of its nominal length: "
                            "stalled)" if abs(h) < shortest else
                            f" ({cuts_here} cuts within one step: stalled)")
-                    return end(status, f"no convergence near t = {t:.6g} after "
+                    return end(status, f"no convergence near {problem.where(t)} after "
                                f"{consecutive} step cuts" + why)
                 continue
             contacts = _contact_count(result.evaluation)
@@ -299,7 +299,7 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             history = [points[-1]] if bifurcated else history[-2:] + [points[-1]]
             verdict = stop(points[-1]) if stop is not None else None
             if verdict:
-                return end(verdict, f"{verdict} at t = {t:.6g}")
+                return end(verdict, f"{verdict} at {problem.where(t)}")
             if consecutive == 0:
                 h = sign * min(2.0 * abs(h), abs(nominal))
             consecutive = 0
@@ -446,7 +446,7 @@ def _continue_by_arc(problem, settings, points, t_fail, sign, targets, state, bu
     to end the path."""
     direction, ds = _start_direction(problem, points, sign)
     if direction is None:
-        return Status.DIVERGED, f"no convergence near t = {t_fail:.6g}: singular tangent"
+        return Status.DIVERGED, f"no convergence near {problem.where(t_fail)}: singular tangent"
     ds_max = max(4.0 * ds, abs(targets[-1] - targets[0]) / problem.parameter_scale
                  / max(1, len(targets) - 1))
     # a trial (is there a fold within this one step?) is kept short (TRIAL_STEPS states,
@@ -469,7 +469,7 @@ def _continue_by_arc(problem, settings, points, t_fail, sign, targets, state, bu
         result = corrector(problem, q_pred, prev.t + ds * vt * problem.parameter_scale,
                            direction, settings)
         if not budget.spend(_ArcStep(result.iterations)):
-            return Status.STEP_LIMIT, (f"step budget spent near t = {result.t:.6g} "
+            return Status.STEP_LIMIT, (f"step budget spent near {problem.where(result.t)} "
                                        f"({settings.max_solves_per_step} solves per step)")
         secant = None
         if result.converged:
@@ -509,7 +509,7 @@ def _continue_by_arc(problem, settings, points, t_fail, sign, targets, state, bu
         points.append(point)
         verdict = stop(point) if stop is not None else None
         if verdict:
-            return verdict, f"{verdict} at t = {point.t:.6g}"
+            return verdict, f"{verdict} at {problem.where(point.t)}"
         direction, _ = _unit(*secant)
         if result.iterations <= ARC_EASY:
             ds = min(1.5 * ds, ds_max, max(ceiling, ds))
@@ -583,11 +583,12 @@ def _snap(problem, settings, points, first, state, budget, stop, sign, t_fail, k
             break
     if not result.converged:
         if not result.finite:
-            return Status.NONFINITE, f"non-finite values beyond the fold at t = {start.t:.6g}"
+            return Status.NONFINITE, ("non-finite values beyond the fold at "
+                                      f"{problem.where(start.t)}")
         # both continuations go back and nothing lies beyond: under displacement control
         # the parameter cannot be pushed further, the structure is locked there (a verdict,
         # as a limit is; the landscape names it "turning_point")
-        return Status.JAMMED, (f"locked at t = {start.t:.6g}: the path turns back there and "
+        return Status.JAMMED, (f"locked at {problem.where(start.t)}: the path turns back there and "
                                "neither Newton nor an energy descent finds an equilibrium "
                                "beyond it")
     stable = _is_stable(result)
@@ -598,7 +599,7 @@ def _snap(problem, settings, points, first, state, budget, stop, sign, t_fail, k
     state["snaps"].append(len(points) - 1)
     verdict = stop(points[-1]) if stop is not None else None
     if verdict:
-        return verdict, f"{verdict} at t = {t:.6g}"
+        return verdict, f"{verdict} at {problem.where(t)}"
     return None
 
 

@@ -46,6 +46,9 @@ class Problem:
         An object whose ``newton(problem, q0, settings)`` runs the solve of
         :func:`.newton.newton` compiled whole and returns its result, or None to hand the
         step back (see :mod:`scaledskin.studies.fast_newton`).
+    describe : callable, optional
+        ``describe(t) -> str``, the path parameter in the quantity the user reads
+        (``"delta_T* = +0.1234"``, ``"delta_L = 2.05 mm"``), for messages (:meth:`where`).
     """
 
     evaluate: Callable
@@ -57,6 +60,11 @@ class Problem:
     bias: Callable | None = None
     parameter_scale: float = 1.0
     compiled: object | None = None
+    describe: Callable[[float], str] | None = None
+
+    def where(self, t: float) -> str:
+        """The path parameter ``t`` as messages say it (:attr:`describe`, else ``t = ...``)."""
+        return self.describe(float(t)) if self.describe is not None else f"t = {t:.6g}"
 
     @cached_property
     def is_free(self) -> np.ndarray:

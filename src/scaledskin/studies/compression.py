@@ -73,7 +73,17 @@ def compression_problem(model: Model) -> Problem:
         bias=lambda q: imperfection,
         parameter_scale=model.design.membrane.length,
         compiled=_compiled(model),
+        describe=_said(model.design, "delta_L"),
     )
+
+
+def _said(design: Design, name: str):
+    """How messages say a compression's parameter: the end shortening ``delta_L`` in the
+    design's length unit with ``delta_L*``, or the load ``F_L`` in its force unit."""
+    length, units = design.membrane.length, design.units
+    if name == "F_L":
+        return lambda t: f"F_L = {t:.4g} {units.force}"
+    return lambda t: f"delta_L = {t:.4g} {units.length} (delta_L* = {t / length:.4g})"
 
 
 def force_problem(model: Model) -> tuple[Model, Problem]:
@@ -102,7 +112,8 @@ def force_problem(model: Model) -> tuple[Model, Problem]:
         evaluate=lambda q, with_hessian=True: evaluate(loaded, q, with_hessian),
         energy=lambda q: energy(loaded, q), prescribe=prescribe, free=free, scale=scale,
         energy_scale=loaded.energy_scale, bias=lambda q: imperfection,
-        parameter_scale=model.design.membrane.euler_load)
+        parameter_scale=model.design.membrane.euler_load,
+        describe=_said(model.design, "F_L"))
 
 
 def critical_force(end_shortening: np.ndarray, force: np.ndarray) -> float | None:

@@ -79,10 +79,14 @@ def probe_problem(model: Model, end_shortening: float,
     if control == "force":  # the load DOF's "reaction" is a displacement: no load level
         scale = scale.copy()
         scale[load] = 0.0
+    y0 = model.midpoint.position(model.q_ref)[1]
+    length, ei = membrane.length, membrane.bending_stiffness
+    said = ((lambda t: f"F_T* = {t * length**2 / ei:+.4g}") if control == "force" else
+            (lambda t: f"delta_T* = {(t - y0) / length:+.4f}"))
     return probed, replace(base, prescribe=prescribe, bias=None, scale=scale,
-                           parameter_scale=(membrane.bending_stiffness / membrane.length**2
-                                            if control == "force" else
-                                            base.parameter_scale))
+                           parameter_scale=(ei / length**2 if control == "force" else
+                                            base.parameter_scale),
+                           describe=said)
 
 
 @dataclass(frozen=True)
@@ -180,7 +184,8 @@ class LandscapeResult:
     def __repr__(self) -> str:
         modes = ", ".join(f"{m.kind} {m.delta_T_star:+.3f} {m.verdict}" for m in self.modes)
         return (f"<LandscapeResult {self.design.name or 'design'!r}: {self.status}"
-                f"{' (jammed)' if self.jammed else ''}, {len(self.delta_T_star)} probe states "
+                f"{' (jammed)' if self.jammed and self.status is not Status.JAMMED else ''}, "
+                f"{len(self.delta_T_star)} probe states "
                 f"at delta_L* = {self.end_shortening_star:g}, modes: {modes or 'none'}; "
                 f"mode II {self.mode_ii_verdict}>")
 
@@ -617,7 +622,7 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
              + _folds(across, model, y0, u0, reverse=False))
     folds = folds[::-1] if flip else folds
     status = _status(across, outward, past_mirror)
-    message = "; ".join(f"{name} sweep: {p.message}" for name, p in
+    message = "; ".join(f"{name} sweep: {_said(p, name, past_mirror)}" for name, p in
                         (("across", across), ("outward", outward)) if p.message)
     return LandscapeResult(
         design=design, model=model, end_shortening_star=star, delta_T_star=t_star,
@@ -629,6 +634,18 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
         settings=settings, start=start, jam=jam, reached_mirror=bool(past_mirror),
         folds=folds,
     )
+
+
+def _said(path, name: str, past_mirror: bool) -> str:
+    """A sweep's message as the landscape reports it. A limit met where the probe only
+    adds context (the across sweep past the mirrored mode I, or the outward sweep) ends
+    that sweep but is no jam of the design: said as where the sweep stopped, so that a
+    row whose status is ``converged`` does not read "jammed"."""
+    context = path.status is Status.JAMMED and (name == "outward" or past_mirror)
+    if not context or not path.message.startswith("jammed at "):
+        return path.message
+    where = "beyond the mirrored mode I" if name == "across" else "beyond the start mode"
+    return "stopped " + where + " at " + path.message.removeprefix("jammed at ")
 
 
 def _folds(path, model, y0, u0, reverse: bool) -> tuple[dict, ...]:
