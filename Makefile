@@ -5,14 +5,23 @@ STAMP := $(VENV)/.installed
 
 .PHONY: demo test test-all lint bench clean clean-kernels
 
-$(STAMP): pyproject.toml
+# the demo needs the package alone; the tests also need the dev and sweep extras
+RUN_STAMP := $(VENV)/.installed-run
+
+$(VENV)/bin/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "need $(PYTHON) on PATH (or: make PYTHON=python3 ...)"; exit 1; }
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev,sweep]"
-	touch $(STAMP)
 
-demo: $(STAMP)
+$(RUN_STAMP): pyproject.toml | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -e .
+	touch $(RUN_STAMP)
+
+$(STAMP): pyproject.toml | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -e ".[dev,sweep]"
+	touch $(STAMP) $(RUN_STAMP)
+
+demo: $(RUN_STAMP)
 	$(BIN)/scaledskin reproduce --out results
 
 # TEST_WORKERS processes run the test files side by side (pytest-xdist; each file's tests,

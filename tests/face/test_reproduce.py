@@ -191,3 +191,33 @@ def test_reproduce_reports_progress_design_by_design(tmp_path):
     calls = []
     reproduce(tmp_path, ["fig2b", "fig5"], progress=lambda d, t, note: calls.append((d, t)))
     assert calls == [(1, 2), (2, 2)]  # one design each, no calibration for bare figures
+
+
+def test_reproduce_says_it_prepares_the_kernels_before_its_workers(tmp_path, monkeypatch):
+    # a first run compiles for minutes: the message comes before any worker starts, and
+    # the warm-up runs in this process (the workers then load the kernels from disk)
+    import scaledskin.studies.warmup as warmup
+
+    calls = []
+    monkeypatch.setattr(warmup, "warm_kernels", lambda: calls.append("warm") or 0.5)
+    result = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path), "--only", "fig5",
+                                       "--rigid-only"])
+    assert result.exit_code == 0, result.output
+    assert calls == ["warm"]
+    assert result.stderr.startswith("preparing the compiled kernels")
+    assert "kernels ready in 0 s" in result.stderr
+    assert result.stderr.index("kernels ready") < result.stderr.index("paper designs")
+
+
+def test_the_warm_up_reaches_both_studies_kernels():
+    # after it, the kernels of the compiled Newton, of contact and of the band solves are
+    # compiled (or loaded) in this process: each numba dispatcher holds a signature
+    # (the band solves are compiled inside the Newton kernel, not on their own)
+    from scaledskin.model import contact_kernel
+    from scaledskin.studies import fast_newton
+    from scaledskin.studies.warmup import warm_kernels
+
+    warm_kernels()
+    for kernel in (fast_newton.newton_kernel, contact_kernel.contact_terms_kernel,
+                   contact_kernel.contact_energy_only):
+        assert kernel.signatures, kernel

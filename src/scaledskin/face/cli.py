@@ -319,6 +319,7 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_pla
 
     _out_folder(out)
     _exit_on_signals(out)
+    _warm_kernels(quiet)
     try:
         with output_lock(out), tqdm(desc="paper designs", unit="design",
                                     disable=quiet) as bar:
@@ -377,6 +378,7 @@ def sensitivity_command(out: Path, thickness: tuple[float, ...], modulus: tuple[
         _fail(f"--thickness-star and --modulus-ratio take positive numbers, not {bad[0]:g}")
     _out_folder(out)
     _exit_on_signals(out)
+    _warm_kernels(quiet)
     jobs = len(thickness) * len(modulus) * len(NORMALISED)
     try:
         with tqdm(total=jobs, desc="sensitivity", unit="figure", disable=quiet) as bar:
@@ -391,6 +393,21 @@ def sensitivity_command(out: Path, thickness: tuple[float, ...], modulus: tuple[
     for key in result.keys:
         click.echo(result.sentence(key))
     click.echo(f"table: {out / 'sensitivity.md'}")
+
+
+def _warm_kernels(quiet: bool) -> None:
+    """Make the compiled kernels ready in this process before workers start, saying so:
+    on a fresh install the compilation takes minutes, and the workers would otherwise
+    each compile the same kernels in silence behind a bar at 0."""
+    from ..studies.warmup import warm_kernels
+
+    if not quiet:
+        click.echo("preparing the compiled kernels (loaded from the disk cache in about a "
+                   "second; the first run after an install compiles them: 1-3 min on 2 "
+                   "cores) ...", err=True)
+    seconds = warm_kernels()
+    if not quiet:
+        click.echo(f"kernels ready in {seconds:.0f} s", err=True)
 
 
 def _progress_bar(total: int, quiet: bool, desc: str):
@@ -430,6 +447,8 @@ def sweep_command(sweep_file: Path, out: Path, workers: int | None, scheduler: s
     except SweepError as exc:
         _fail(str(exc))
     bar = None
+    if workers != 0 and not scheduler:  # local workers would each compile on a cold cache
+        _warm_kernels(quiet)
 
     def start(todo: int, stored: int, others: int) -> None:
         nonlocal bar
