@@ -110,6 +110,10 @@ batch = 2
     assert margins == sorted(margins, reverse=True)
     assert all(r["coverage"] >= 0.75 - 1e-12 for r in report["ranked"])
     assert (tmp_path / "best-best" / "landscape.png").read_bytes()[:8] == PNG_MAGIC
+    # --trials overrides the file's budget: two more, on the same store
+    more = run("optimize", search, "--out", out, "--workers", 0, "--quiet", "--trials", 2)
+    assert more.exit_code == 0, more.output
+    assert "2 designs computed, 4 reused" in more.output  # the store's four seed it
 
 
 def test_output_paths_and_stores_without_landscapes_are_clear_errors(store, tmp_path):

@@ -35,6 +35,36 @@ def test_margin_is_the_barrier_of_a_stable_mode_ii_and_orders_the_rest():
     assert ranks == sorted(ranks, reverse=True) and max(ranks) < 0
 
 
+def test_margin_grades_the_designs_within_each_tier():
+    # nearer stability scores higher: a mode II whose lowest eigenvalue is nearer 0, a
+    # jammed probe that got farther across; each grade stays inside its tier
+    unstable = [margin({"status": "converged", "ii_verdict": "unstable",
+                        "ii_lowest_eigenvalue": lam}) for lam in (-0.01, -0.5, -3.0, -1e6)]
+    assert unstable == sorted(unstable, reverse=True)
+    assert PENALTY["no II"] < min(unstable) < max(unstable) <= PENALTY["unstable"]
+    jammed = [margin({"status": "jammed", "ii_verdict": "jammed", "jam_reach": r})
+              for r in (0.9, 0.5, 0.0)]
+    assert jammed == sorted(jammed, reverse=True)
+    assert PENALTY["jammed"] <= min(jammed) < max(jammed) < PENALTY["no II"]
+
+
+def test_a_search_on_a_family_without_a_stable_mode_ii_still_tells_its_designs_apart(
+        tmp_path):
+    # one-face designs: mode II is unstable or absent (P7), so every trial is a failure of
+    # the objective; the sampler needs them told apart (before: -1 for all)
+    spec = search_from_dict({
+        "base": {**BASE, "scales": [{**BASE["scales"][0], "face": "top"}]},
+        "search": {"t_star": {"from": 0.02, "to": 0.06},
+                   "d_star": {"from": 0.04, "to": 0.08},
+                   "count": {"from": 2, "to": 4, "integer": True}},
+        "study": {"kind": "landscape", "steps": 16},
+        "optimizer": {"trials": 20, "batch": 2, "seed": 3}})
+    result = search(spec, tmp_path / "s.sqlite", workers=0)
+    scores = [value for value, *_ in result.ranked]
+    assert len(scores) == 20 and max(scores) < 0  # no stable mode II among them
+    assert len(set(scores)) > 10
+
+
 def test_a_search_keeps_its_constraint_and_repeats_from_its_seed(tmp_path):
     spec = _spec()
     store = tmp_path / "s.sqlite"

@@ -603,10 +603,18 @@ def show_command(store: Path, design_id: str, out: Path) -> None:
               help="local worker processes [default: every core; 0: in this process]")
 @click.option("--scheduler", default=None, metavar="ADDRESS",
               help="a running dask.distributed scheduler, e.g. tcp://host:8786")
+@click.option("--trials", type=click.IntRange(min=1, max=100_000), default=None,
+              help="designs this run evaluates [default: the file's [optimizer] trials]")
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def optimize_command(search_file: Path, out: Path, report: Path | None, workers: int | None,
-                     scheduler: str | None, quiet: bool) -> None:
-    """Search the space of SEARCH_FILE (TOML) for the largest mode II stability margin."""
+                     scheduler: str | None, trials: int | None, quiet: bool) -> None:
+    """Search the space of SEARCH_FILE (TOML) for the largest mode II stability margin.
+
+    The file (README, "Design maps: sweeps, stores, search"): a base design, a [search]
+    table of ranges and choices, optional [constraints] (min_coverage, max_coverage), the
+    [study], and [optimizer] (trials, batch, seed)."""
+    import dataclasses
+
     from ..sweeps import StoreError, SweepError
     from ..sweeps.search import load_search, search
     from .io import write_json
@@ -616,6 +624,9 @@ def optimize_command(search_file: Path, out: Path, report: Path | None, workers:
         spec = load_search(search_file)
     except SweepError as exc:
         _fail(str(exc))
+    if trials is not None:
+        spec = dataclasses.replace(spec, optimizer=spec.optimizer.model_copy(
+            update={"trials": trials}))
     report = report or out.with_name(out.stem + "-best")
     with tqdm(total=spec.optimizer.trials, desc="search", unit="trial", disable=quiet) as bar:
         def tick(done, total, best):

@@ -75,6 +75,22 @@ def _base_row(task: Task) -> dict:
             "version": __version__}
 
 
+def _jam_reach(result) -> float | None:
+    """How far across a jammed probe got: 0 at the start mode I, 1 at its mirror (None:
+    not jammed; 0 for a start compression that locked). The search grades jammed designs
+    by it (:func:`.search.margin`)."""
+    if not result.jammed:
+        return None
+    start = result.start
+    if result.jam is None or start is None or not len(start.mid_deflection):
+        return 0.0
+    t0 = float(start.mid_deflection[-1]) / result.design.membrane.length
+    if t0 == 0.0:
+        return 0.0
+    reach = (t0 - float(result.jam["delta_T_star"])) / (2.0 * t0)
+    return _number(min(max(reach, 0.0), 1.0))
+
+
 def _landscape_row(design: Design, study: dict):
     result = landscape(design, end_shortening_star=study["end_shortening_star"],
                        steps=study["steps"], reach=study["reach"], settings=PROBE_SETTINGS)
@@ -103,6 +119,7 @@ def _landscape_row(design: Design, study: dict):
         "bifurcations": [float(b) for b in result.bifurcations],
         "folds": [dict(f) for f in result.folds],
         "max_contacts": int(result.n_contacts.max()) if len(result.n_contacts) else 0,
+        "jam_reach": _jam_reach(result),
     }
     n = result.model.n_dof
     picks = [int(np.argmin(np.abs(result.delta_T_star - m.delta_T_star)))

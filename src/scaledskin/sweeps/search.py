@@ -20,7 +20,8 @@ A search file::
 
 The optimiser is Optuna's TPE sampler (ask and tell), maximising the **margin**: mode II's
 energy barrier (``U0`` units) where it is stable, else a penalty that orders the failures
-(:data:`PENALTY`: unstable above no mode II above jammed above a failed computation).
+(:data:`PENALTY`: unstable above no mode II above jammed above a failed computation),
+graded within a tier by how near the design is to the next (:func:`margin`).
 Designs that break a constraint are told their penalty without being computed. Every
 computed design goes into the store like a sweep's, by the same id, so a design the store
 already holds is never computed again, and the store's earlier designs inside the space (a
@@ -57,13 +58,30 @@ MAX_ASKS = 20
 
 
 def margin(row: dict) -> float:
-    """The objective of one row: the mode II barrier when stable, else :data:`PENALTY`."""
+    """The objective of one row: the mode II barrier when stable, else its tier of
+    :data:`PENALTY`, graded within the tier by how far the design is from doing better,
+    so that the sampler learns from every trial (a flat -1 for every unstable design left
+    it blind on a family without a stable mode II):
+
+    - ``unstable``: ``-1 - 0.5 |lambda| / (1 + |lambda|)`` with ``lambda`` mode II's
+      lowest eigenvalue of the scaled free tangent (``ii_lowest_eigenvalue``; near 0: nearly
+      stable), in (-1.5, -1];
+    - ``jammed``: ``-2 + 0.5 r``, ``r`` the fraction of the way to the mirrored mode I the
+      probe got before it jammed (``jam_reach``), in [-2, -1.5);
+    - ``no II``, ``failed`` and rows without those columns: the tier's value.
+    """
     if row.get("status") not in ("converged", "jammed"):
         return PENALTY["failed"]
     verdict = row.get("ii_verdict") or "failed"
     if verdict == "stable" and row.get("ii_barrier") is not None:
         return float(row["ii_barrier"])
-    return PENALTY.get(verdict, PENALTY["failed"])
+    base = PENALTY.get(verdict, PENALTY["failed"])
+    lowest, reach = row.get("ii_lowest_eigenvalue"), row.get("jam_reach")
+    if verdict == "unstable" and lowest is not None and math.isfinite(lowest):
+        return base - 0.5 * abs(lowest) / (1.0 + abs(lowest))
+    if verdict == "jammed" and reach is not None and math.isfinite(reach):
+        return base + 0.5 * min(max(float(reach), 0.0), 1.0 - 1e-9)
+    return base
 
 
 class _Strict(BaseModel):
