@@ -554,14 +554,18 @@ def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> No
 
     _writable(out, (".png", ".pdf", ".svg"))
     with _open(store) as db:
-        records = [{**e.row.get("params", {}), **e.row} for e in db.entries()]
+        entries = db.entries()
+        records = [{**e.row.get("params", {}), **e.row} for e in entries]
+    designs = [e.design for e in entries if e.design]
+    length = (designs[0].get("units") or {}).get("length", "mm") if designs else "mm"
     if not records:
         _fail(f"{store}: the store holds no design yet")
     if not any(r.get("kind") == "landscape" for r in records):
         _fail(f"{store}: the map shows mode II's stability, from landscapes; this store holds "
               "compressions only (use `scaledskin table`)")
     try:
-        stability_map(records, x, y, out, facet=facet, title=store.name)
+        stability_map(records, x, y, out, facet=facet, length=length,
+                      title=f"mode II stability, {len(records)} designs")
     except KeyError as exc:
         _fail(str(exc.args[0]))
     counts = Counter(map_class(r) for r in records)

@@ -39,8 +39,28 @@ def _order(value):
     return (0, value, "") if isinstance(value, int | float) else (1, 0, str(value))
 
 
+#: axis labels of the sweep parameters (``{length}``: the designs' length unit)
+AXES = {
+    "t_star": r"scale thickness $t^* = t / L_m$",
+    "d_star": r"gap $d^* = d / L_m$",
+    "count": r"scales per face $N_s$",
+    "thickness": "scale thickness t ({length})",
+    "gap": "gap d ({length})",
+    "membrane_thickness": "membrane thickness t_m ({length})",
+    "membrane_modulus": "membrane modulus E (MPa)",
+    "contact_modulus": "contact modulus E_ct (MPa)",
+    "curvature_star": r"imperfection $\kappa^* = \kappa L_m$",
+}
+
+
+def axis_label(name: str, length: str = "mm") -> str:
+    """The axis label of a sweep parameter, with its unit (the name itself if unknown)."""
+    known = AXES.get(name)
+    return known.format(length=length) if known else plot.plain(name)
+
+
 def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | None = None,
-                  title: str | None = None) -> Path:
+                  title: str | None = None, length: str = "mm") -> Path:
     """Scatter of the designs over two parameters, one panel per value of ``facet``:
     mode II stable (coloured by its energy barrier, ``U0`` units), unstable, no mode II,
     jammed, failed.
@@ -79,12 +99,12 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
                                  c=[r.get("ii_barrier") or 0.0 for r in stable], cmap="viridis",
                                  vmin=0.0, vmax=vmax, s=60, edgecolors="k", linewidths=0.5,
                                  label="II stable")
-        ax.set_xlabel(plot.plain(x))
+        ax.set_xlabel(axis_label(x, length))
         ax.set_title(plot.plain(f"{facet} = {value}") if facet else
                      (plot.plain(title) if title else "mode II stability"),
                      fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel(plot.plain(y))
+    axes[0][0].set_ylabel(axis_label(y, length))
     handles, labels = [], []
     for ax in axes[0]:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):

@@ -61,12 +61,48 @@ def _units(design) -> tuple[str, str]:
     return design.units.length, design.units.force
 
 
+#: the modes as figures write them: "Ii" and "II" look alike at figure size
+MODE_LABELS = {"Ie": r"I$_\mathrm{e}$", "Ii": r"I$_\mathrm{i}$", "I": "I", "II": "II"}
+
+
+def mode_label(kind: str | None) -> str:
+    """A mode's name for a figure: mode I's sides as subscripts (I_e, I_i), II as is."""
+    return MODE_LABELS.get(kind, plain(kind or "?"))
+
+
+#: the kinds a label may name, longest first ("Ii" inside "mode Ii", not "I")
+_KINDS = ("II", "Ie", "Ii", "I")
+
+
+def _named_mode(label: str) -> str | None:
+    """The mode a curve's label names (``"mode Ii"``: ``"Ii"``), if any."""
+    words = str(label).replace(",", " ").split()
+    return next((k for k in _KINDS if k in words), None)
+
+
 # --- compression ------------------------------------------------------------------------------
 
 def _compression_axes(ax, result: CompressionResult, label=None, color=None, marks=True):
+    """One compression curve. The stretch past the membrane strain limit (where the
+    result warns that the linear membrane is not trusted) is dashed and named in the
+    legend; a label naming a mode other than the one reached says which was reached."""
     length, force = _units(result.design)
-    line, = ax.plot(result.end_shortening, result.force, "-", lw=1.8, color=color,
-                    label=plain(label or result.design.name or "design"))
+    text = plain(label or result.design.name or "design")
+    named = _named_mode(text)
+    if named is not None and result.mode is not None and named != result.mode:
+        text += f" (reached {mode_label(result.mode)})"
+    limit = result.design.limits.membrane_strain
+    strain = np.asarray(getattr(result, "membrane_strain", np.zeros(0)), dtype=float)
+    past = np.nonzero(strain > limit)[0] if len(strain) == len(result.force) else []
+    # solid through the last state within the limit, dashed from there on (a compression
+    # that locks at the limit has one state beyond it: one dashed segment)
+    end = max(int(past[0]) - 1, 0) if len(past) else len(result.force)
+    line, = ax.plot(result.end_shortening[:end + 1], result.force[:end + 1], "-", lw=1.8,
+                    color=color, label=text)
+    if end < len(result.force) - 1:
+        ax.plot(result.end_shortening[end:], result.force[end:], "--", lw=1.2,
+                color=line.get_color(), alpha=0.7,
+                label=f"{text}: past the membrane strain limit {limit:g}")
     if marks and result.critical_force is not None:
         ax.axhline(result.critical_force, color=line.get_color(), ls="--", lw=0.8,
                    label=f"$F_{{cr}}$ = {result.critical_force:.4g} {plain(force)}")
@@ -88,8 +124,8 @@ def _draw_compression(fig, result: CompressionResult) -> None:
     _compression_axes(ax, result)
     euler = result.design.membrane.euler_load
     ax.axhline(euler, color="0.5", ls=":", lw=1, label=r"bare Euler load $4\pi^2EI/L_m^2$")
-    ax.set_title(f"compression ({result.status}" + (f", mode {result.mode})" if result.mode
-                                                    else ")"))
+    ax.set_title(f"compression ({result.status}" + (f", mode {mode_label(result.mode)})"
+                                                    if result.mode else ")"))
     ax.legend(loc="best", fontsize=8)
 
 
@@ -108,8 +144,9 @@ def compression_curves_figure(results: dict[str, CompressionResult],
         first = result.first_contact_delta_L
         if first is not None:
             i = result.state_index(first)
+            unit = plain(_units(result.design)[0])
             ax.plot(first, result.force[i], "o", mec=line.get_color(), mfc="white", ms=6,
-                    label=rf"first contact, $\delta_L$ = {first:.3g}")
+                    label=rf"first contact, $\delta_L$ = {first:.3g} {unit}")
     ax.legend(loc="upper left", fontsize=8)
     if title:
         ax.set_title(plain(title))
@@ -281,8 +318,9 @@ def _draw_landscapes(fig, results, labels=None, title=None) -> None:
             ax_u.plot(mode.delta_T_star, mode.U_star, "o", mec=line.get_color(), mfc=face, ms=6)
             ax_f.plot(mode.delta_T_star, 0.0, "o", mec=line.get_color(), mfc=face, ms=6)
             if k == 0 and mode.kind:
-                ax_u.annotate(mode.kind, (mode.delta_T_star, mode.U_star), fontsize=8,
-                              xytext=(0, 7), textcoords="offset points", ha="center")
+                ax_u.annotate(mode_label(mode.kind), (mode.delta_T_star, mode.U_star),
+                              fontsize=8, xytext=(0, 7), textcoords="offset points",
+                              ha="center")
     ax_f.axhline(0.0, color="0.5", lw=0.7)
     ax_u.set_ylabel(r"$U^* = U / U_0$")
     ax_f.set_ylabel(r"$F_T^* = F_T L_m^2 / EI$")
@@ -318,7 +356,8 @@ def _draw_mode_shapes(fig, result: LandscapeResult) -> None:
         i = int(np.argmin(np.abs(result.delta_T_star - mode.delta_T_star)))
         draw_state(ax, result.model, result.states[i][:n], color=color,
                    contacts=result.contacts[i],
-                   label=f"{mode.kind} at {mode.delta_T_star:+.3f} ({mode.verdict})")
+                   label=rf"{mode_label(mode.kind)} at $\delta_T^*$ = {mode.delta_T_star:+.3f} "
+                         f"({mode.verdict})")
     _shape_axes(ax, result.design, "modes along the probe (red: contacts)")
     if result.modes:
         ax.legend(fontsize=7)

@@ -118,7 +118,7 @@ class LocalPool:
                     task = suspects.pop()
                     in_flight[self._pool.submit(self._function, task)] = task
                     alone = True
-            else:
+            elif not alone:  # a suspect still running alone keeps the pool to itself
                 while pending and len(in_flight) < window:
                     task = pending.pop()
                     in_flight[self._pool.submit(self._function, task)] = task
@@ -126,7 +126,7 @@ class LocalPool:
             done, _ = wait(in_flight, timeout=POLL, return_when=FIRST_COMPLETED)
             if signalled():  # a stop was asked: what is in flight is dropped, not stored
                 return
-            if not done:  # nothing finished yet (the suspect run alone is still alone)
+            if not done:  # nothing finished yet: look again (nothing else changes)
                 continue
             broken = []
             for future in done:
