@@ -597,6 +597,35 @@ def show_command(store: Path, design_id: str, out: Path) -> None:
                + f"; {len(written) + 1} files in {out}")
 
 
+@main.command("export")
+@click.argument("result_dir", type=click.Path(file_okay=False, exists=True, path_type=Path))
+@click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="directory for the geometry files")
+@click.option("--state", "states", multiple=True, type=int,
+              help="a state's index (repeatable; negative from the end) [default: the last "
+              "state of a compression, each mode of a landscape]")
+def export_command(result_dir: Path, out: Path, states: tuple[int, ...]) -> None:
+    """Export the deformed geometry of a saved study (RESULT_DIR, written by `compress` or
+    `landscape`): the membrane's centre line, every scale's outline and the clamp jaws,
+    in the design's length unit, as CSV (a row per vertex) and SVG, for CAD or to overlay
+    on a photograph of an experiment."""
+    from .geometry import export_states
+    from .io import load_result
+
+    try:
+        result = load_result(result_dir)
+    except (OSError, ValueError, KeyError) as exc:
+        _fail(f"{result_dir}: not a saved study ({exc})")
+    try:
+        written = export_states(result, out, list(states) or None)
+    except IndexError as exc:
+        _fail(f"--state {exc.args[0]}")
+    except OSError as exc:
+        _fail(f"the geometry could not be written into {out}: {exc.strerror or exc}",
+              EXIT_OUTPUT)
+    click.echo(f"{len(written) // 2} states exported (CSV and SVG) into {out}")
+
+
 @main.command("optimize")
 @click.argument("search_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
