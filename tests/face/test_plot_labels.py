@@ -62,3 +62,13 @@ def test_map_axes_name_their_quantity_and_unit():
     assert axis_label("t_star") == r"scale thickness $t^* = t / L_m$"
     assert axis_label("gap", "in") == "gap d (in)"
     assert axis_label("mesh.elements_per_segment") == "mesh.elements_per_segment"
+
+
+def test_shapes_are_drawn_one_state_per_panel(strip):
+    # five translucent states overlaid could not be read: one panel per state, each
+    # titled with its end shortening and unit, one x label under the stack
+    result = scaledskin.compress(strip, to=2.0, steps=8)
+    fig = plot.shapes_figure(result, count=5)
+    titles = [ax.get_title() for ax in fig.axes]
+    assert len(titles) == 5 and all(t.endswith(" mm") for t in titles)
+    assert [bool(ax.get_xlabel()) for ax in fig.axes] == [False] * 4 + [True]

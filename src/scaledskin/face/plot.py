@@ -181,28 +181,42 @@ def _shape_axes(ax, design, title: str) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel(f"x ({length})")
     ax.set_ylabel(f"y ({length})")
-    ax.set_title(title)
+    ax.set_title(title, fontsize=9)
     ax.grid(alpha=0.2)
 
 
+#: height of one state's panel in a stack of shapes (inches)
+PANEL_HEIGHT = 1.45
+
+
+def _stack(fig, count: int):
+    """``count`` axes one above the other, sharing x (one state each: overlaid, five
+    translucent states could not be told apart)."""
+    axes = fig.subplots(max(count, 1), 1, sharex=True, squeeze=False)[:, 0]
+    return list(axes)
+
+
 def shapes_figure(result: CompressionResult, count: int = 5) -> Figure:
-    """Deformed shapes at ``count`` states evenly spread over the run (red dots: contacts)."""
-    fig = Figure(figsize=(7, 3.6), layout="constrained")
+    """Deformed shapes at ``count`` states evenly spread over the run, one panel each (red
+    dots: contacts)."""
+    n = min(count, len(result.states)) or 1
+    fig = Figure(figsize=(7, 0.8 + PANEL_HEIGHT * n), layout="constrained")
     _draw_shapes(fig, result, count)
     return fig
 
 
 def _draw_shapes(fig, result: CompressionResult, count: int = 5) -> None:
-    ax = fig.subplots()
     n = len(result.states)
     picks = sorted({int(round(i)) for i in np.linspace(0, n - 1, min(count, n))})
     length = plain(result.design.units.length)
-    for color, i in zip(_colors("viridis", len(picks)), picks, strict=True):
-        draw_state(ax, result.model, result.states[i], color=color, contacts=result.contacts[i],
-                   label=rf"$\delta_L$ = {result.end_shortening[i]:.3g} {length}")
-    _shape_axes(ax, result.design, "deformed shapes (red: contacts)")
-    if picks:
-        ax.legend(fontsize=7, loc="best")
+    axes = _stack(fig, len(picks))
+    for ax, color, i in zip(axes, _colors("viridis", len(picks)), picks, strict=False):
+        draw_state(ax, result.model, result.states[i], color=color, contacts=result.contacts[i])
+        _shape_axes(ax, result.design, rf"$\delta_L$ = {result.end_shortening[i]:.3g} "
+                    f"{length}")
+    for ax in axes[:-1]:  # one x label, under the stack
+        ax.set_xlabel("")
+    fig.suptitle("deformed shapes (red: contacts)", fontsize=10)
 
 
 def shapes(result: CompressionResult, path: Path, count: int = 5) -> Path:
@@ -342,25 +356,29 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
 
 
 def mode_shapes_figure(result: LandscapeResult) -> Figure:
-    """The shape at each mode found along the probe, at the mode's own equilibrium state
-    (the probe state nearest it)."""
-    fig = Figure(figsize=(7, 3.6), layout="constrained")
+    """The shape at each mode found along the probe, one panel each, at the mode's own
+    equilibrium state (the probe state nearest it)."""
+    fig = Figure(figsize=(7, 0.8 + PANEL_HEIGHT * max(len(result.modes), 1)),
+                 layout="constrained")
     _draw_mode_shapes(fig, result)
     return fig
 
 
 def _draw_mode_shapes(fig, result: LandscapeResult) -> None:
-    ax = fig.subplots()
     n = result.model.n_dof
-    for color, mode in zip(_colors("tab10", len(result.modes)), result.modes, strict=False):
+    axes = _stack(fig, len(result.modes))
+    for ax, color, mode in zip(axes, _colors("tab10", len(result.modes)), result.modes,
+                               strict=False):
         i = int(np.argmin(np.abs(result.delta_T_star - mode.delta_T_star)))
         draw_state(ax, result.model, result.states[i][:n], color=color,
-                   contacts=result.contacts[i],
-                   label=rf"{mode_label(mode.kind)} at $\delta_T^*$ = {mode.delta_T_star:+.3f} "
-                         f"({mode.verdict})")
-    _shape_axes(ax, result.design, "modes along the probe (red: contacts)")
-    if result.modes:
-        ax.legend(fontsize=7)
+                   contacts=result.contacts[i])
+        _shape_axes(ax, result.design, rf"mode {mode_label(mode.kind)} at $\delta_T^*$ = "
+                    f"{mode.delta_T_star:+.3f} ({mode.verdict})")
+    if not result.modes:
+        _shape_axes(axes[0], result.design, "no mode found along the probe")
+    for ax in axes[:-1]:  # one x label, under the stack
+        ax.set_xlabel("")
+    fig.suptitle("modes along the probe (red: contacts)", fontsize=10)
 
 
 def mode_shapes(result: LandscapeResult, path: Path) -> Path:

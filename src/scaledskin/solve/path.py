@@ -283,14 +283,21 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                     h, consecutive, cuts_here = nominal, 0, 0
                     continue
             stable = _is_stable(result)  # reported even when not acted upon
-            if result.started_unstable and stable and settings.stability_check and same_contacts:
-                # the descent already left the lost branch (a contact onset, which also
-                # makes the predicted tangent indefinite, is not a bifurcation)
-                state["bifurcations"].append(float(t))
+            # the descent already left the lost branch (a contact onset, which also makes
+            # the predicted tangent indefinite, is not a bifurcation)
+            lost = bool(result.started_unstable and stable and settings.stability_check
+                        and same_contacts)
             bifurcated = not stable and settings.stability_check
             if bifurcated:
                 result, stable = _leave_unstable(problem, result, settings)
-                state["bifurcations"].append(float(t))
+                lost = True
+            if lost:
+                # a bifurcation is an event: where the branch is lost at step after step
+                # (a stretch along a contact, each step's start indefinite) the stretch is
+                # one, recorded at its first step
+                if state.get("lost_at") != points[-1].t:
+                    state["bifurcations"].append(float(t))
+                state["lost_at"] = float(t)
             if bifurcated:
                 contacts = _contact_count(result.evaluation)
             points.append(PathPoint(t, result.q, result.evaluation, result.iterations, stable,
