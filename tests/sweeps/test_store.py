@@ -53,7 +53,9 @@ def test_a_second_writer_is_refused_clearly(tmp_path):
             with second.lock():
                 pass  # pragma: no cover - the lock is held
     with open_store(path) as again, again.lock():  # released
-        pass
+        assert (tmp_path / "s.sqlite.lock").exists()  # held: the writer's pid in it
+    # a finished writer leaves no empty lock file beside its store (issue 19)
+    assert not (tmp_path / "s.sqlite.lock").exists()
 
 
 def test_what_is_not_a_store_is_an_error(tmp_path):

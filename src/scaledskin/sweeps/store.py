@@ -87,15 +87,26 @@ class Store:
     def lock(self):
         """Hold the store for one writer; raises :class:`StoreBusy` if another holds it."""
         lock_path = self.path.with_name(self.path.name + ".lock")
-        handle = open(lock_path, "a+")  # noqa: SIM115 - held for the context's duration
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            handle.seek(0)
-            holder = handle.read().strip() or "?"
-            handle.close()
-            raise StoreBusy(f"{self.path}: another sweep (pid {holder}) is writing to this "
-                            "store; wait for it to finish, or give another --out") from None
+        for _ in range(10):  # the file may be removed by its holder between open and flock
+            handle = open(lock_path, "a+")  # noqa: SIM115 - held for the context's duration
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                handle.seek(0)
+                holder = handle.read().strip() or "?"
+                handle.close()
+                raise StoreBusy(f"{self.path}: another sweep (pid {holder}) is writing to "
+                                "this store; wait for it to finish, or give another --out"
+                                ) from None
+            try:
+                same = os.path.samestat(os.fstat(handle.fileno()), os.stat(lock_path))
+            except FileNotFoundError:
+                same = False
+            if same:
+                break
+            handle.close()  # locked a file its holder removed as it ended: take the new one
+        else:  # pragma: no cover - ten removals in a row
+            raise StoreBusy(f"{self.path}: its lock keeps changing hands; try again")
         handle.seek(0)
         handle.truncate()
         handle.write(str(os.getpid()))
@@ -103,7 +114,9 @@ class Store:
         try:
             yield self
         finally:
-            handle.truncate(0)
+            # removed while still held (nobody else holds this file): a finished sweep
+            # leaves no empty .lock beside its store
+            lock_path.unlink(missing_ok=True)
             fcntl.flock(handle, fcntl.LOCK_UN)
             handle.close()
 
