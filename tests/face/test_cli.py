@@ -414,3 +414,16 @@ def test_python_dash_m_scaledskin_is_the_command():
     run_ = subprocess.run([sys.executable, "-m", "scaledskin", "--version"],
                           capture_output=True, text=True, timeout=120)
     assert run_.returncode == 0 and run_.stdout.startswith("scaledskin, version ")
+
+
+def test_format_writes_the_figures_in_each_format_and_refuses_an_unknown_one(tmp_path):
+    out = tmp_path / "o"
+    run_ = CliRunner().invoke(main, ["compress", str(STRIP), "--to", "1", "--steps", "4",
+                                     "--out", str(out), "--format", "png,svg", "--quiet"])
+    assert run_.exit_code == 0, run_.output
+    assert (out / "compression.svg").is_file() and (out / "compression.png").is_file()
+    assert not (out / "compression.pdf").exists()
+    bad = CliRunner().invoke(main, ["compress", str(STRIP), "--to", "1", "--steps", "4",
+                                    "--out", str(tmp_path / "p"), "--format", "gif"])
+    assert bad.exit_code == 2 and "choose from png, svg, pdf" in bad.output
+    assert not (tmp_path / "p").exists()  # refused before anything ran

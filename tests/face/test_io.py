@@ -158,3 +158,25 @@ def test_contacts_name_the_scales_as_the_design_numbers_them():
     # six scales on the top face close their five gaps by 2.5 mm (all closed at 1.8 mm):
     # neighbours 1-2 to 5-6, numbered from the left clamp
     assert pairs == {("top", k, k + 1) for k in range(1, 6)}
+
+
+def test_figures_in_vector_formats_are_listed_and_removed_by_the_next_run(tmp_path):
+    # --format png,svg,pdf: every figure three times, each listed in the summary; a rerun
+    # in PNG alone leaves none of the vector files behind (they are study files)
+    import json
+
+    import scaledskin
+
+    strip = scaledskin.design_from_dict({"membrane": {"length": 50.0, "thickness": 1.4,
+                                                      "width": 10.0, "modulus": 4.5}})
+    result = scaledskin.compress(strip, to=2.0, steps=4)
+    scaledskin.save(result, tmp_path, formats=("svg", "png", "pdf"))
+    files = json.loads((tmp_path / "summary.json").read_text())["files"]
+    for name in ("compression", "shapes"):
+        assert {f"{name}.png", f"{name}.svg", f"{name}.pdf"} <= set(files)
+    assert (tmp_path / "shapes.svg").read_text().lstrip().startswith("<?xml")
+    assert (tmp_path / "compression.pdf").read_bytes()[:4] == b"%PDF"
+    scaledskin.save(result, tmp_path)
+    assert not (tmp_path / "shapes.svg").exists() and (tmp_path / "shapes.png").exists()
+    with pytest.raises(ValueError, match="choose from png, svg, pdf"):
+        scaledskin.save(result, tmp_path, formats=("jpg",))

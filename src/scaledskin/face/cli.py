@@ -183,6 +183,21 @@ def _run_study(study: str, out: Path, compute, **save_options):
     return result
 
 
+_FORMAT = click.option(
+    "--format", "formats", default="png", show_default=True, metavar="LIST",
+    help="the figures' formats, comma-separated: png, svg, pdf (e.g. png,svg)")
+
+
+def _formats(text: str) -> tuple[str, ...]:
+    """``--format``'s list, checked (exit 2 with the choices)."""
+    from .io import figure_formats
+
+    try:
+        return figure_formats(text.split(","))
+    except ValueError as exc:
+        _fail(f"--format: {exc}")
+
+
 _MAX_SECONDS = click.option(
     "--max-seconds", "max_seconds", type=click.FloatRange(min=0, min_open=True), default=None,
     help="time budget: past it the study ends `interrupted`, what it reached saved")
@@ -207,11 +222,13 @@ _ALLOW_LARGE = click.option(
               help="also write curvature.csv and curvature.png at this delta_L")
 @_MAX_SECONDS
 @_ALLOW_LARGE
+@_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def compress_command(design_file: Path, to: float, control: str, steps: int, out: Path,
                      profile_at: float | None, max_seconds: float | None, allow_large: bool,
-                     quiet: bool) -> None:
+                     formats: str, quiet: bool) -> None:
     """Compress DESIGN_FILE (TOML) by end shortening (or a dead load) from 0 to --to."""
+    figures = _formats(formats)
     try:
         design = load_design(design_file)
     except DesignError as exc:
@@ -226,7 +243,7 @@ def compress_command(design_file: Path, to: float, control: str, steps: int, out
             lambda: compress(design, to=to, steps=steps, max_seconds=max_seconds,
                              allow_large=allow_large, progress=_advance(bar),
                              control=control),
-            profile_at=profile_at)
+            profile_at=profile_at, formats=figures)
     f_cr, first = result.critical_force, result.first_contact_delta_L
     reached = (f"{len(result.end_shortening)} states to delta_L = "
                f"{result.end_shortening[-1]:.6g}" if len(result.end_shortening)
@@ -253,13 +270,16 @@ def compress_command(design_file: Path, to: float, control: str, steps: int, out
               help="directory for landscape.csv, modes.json and the figures")
 @_MAX_SECONDS
 @_ALLOW_LARGE
+@_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def landscape_command(design_file: Path, star: float, steps: int, out: Path,
-                      max_seconds: float | None, allow_large: bool, quiet: bool) -> None:
+                      max_seconds: float | None, allow_large: bool, formats: str,
+                      quiet: bool) -> None:
     """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes."""
     from ..studies.landscape import check_arguments as check_landscape
     from ..studies.landscape import landscape
 
+    figures = _formats(formats)
     try:
         design = load_design(design_file)
     except DesignError as exc:
@@ -271,7 +291,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
             "landscape", out,
             lambda: landscape(design, end_shortening_star=star, steps=steps,
                               max_seconds=max_seconds, allow_large=allow_large,
-                              progress=_advance(bar)))
+                              progress=_advance(bar)), formats=figures)
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({m.verdict})" for m in result.modes)
     jam = " (jammed)" if result.jammed and result.status != "jammed" else ""
     click.echo(f"{result.status}{jam}: modes {modes or 'none'}; "

@@ -33,8 +33,10 @@ def save(result: CompressionResult | LandscapeResult, directory: str | Path,
     result : CompressionResult or LandscapeResult
     directory : str or Path
     **options
-        Passed on: ``profile_at`` for a compression (:func:`save_compression`); none for a
-        landscape (:func:`save_landscape`).
+        Passed on: ``formats`` for either (the figures' formats, a subset of
+        :data:`FIGURE_FORMATS`, default ``("png",)``: ``("png", "svg", "pdf")`` writes each
+        figure three times, vector formats for publication); ``profile_at`` for a
+        compression (:func:`save_compression`).
 
     Returns
     -------
@@ -100,12 +102,43 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
 
 #: the summaries of the two studies, each written last
 SUMMARIES = ("summary.json", "modes.json")
+#: the formats a study's figures may be written in (``save(..., formats=...)``)
+FIGURE_FORMATS = ("png", "svg", "pdf")
+_FIGURES = ("compression", "curvature", "shapes", "landscape")
 #: every file a study writes: a run removes them all (summaries first), so a folder never
 #: holds one run's summary beside another run's files, even after a run killed half way
 STUDY_FILES = SUMMARIES + (
     "compression.csv", "contacts.csv", "curvature.csv", "hinge_curvature.csv",
-    "compression.png", "curvature.png", "shapes.png", "landscape.csv", "landscape.png",
-    "states.npz")
+    "landscape.csv", "states.npz") + tuple(f"{name}.{fmt}" for name in _FIGURES
+                                           for fmt in FIGURE_FORMATS)
+
+
+def figure_formats(formats) -> tuple[str, ...]:
+    """``formats`` checked: a non-empty subset of :data:`FIGURE_FORMATS`, in its order.
+
+    Raises
+    ------
+    ValueError
+        An unknown or empty format list.
+    """
+    given = [f.strip().lower().lstrip(".") for f in formats]
+    unknown = sorted(set(given) - set(FIGURE_FORMATS))
+    if unknown or not given:
+        raise ValueError(f"figure formats {', '.join(unknown) or '(none)'}: choose from "
+                         f"{', '.join(FIGURE_FORMATS)}")
+    return tuple(f for f in FIGURE_FORMATS if f in given)
+
+
+def _in_formats(written: list[Path], formats: tuple[str, ...]) -> list[Path]:
+    """The files written, each figure (saved in every format of ``formats`` by
+    :func:`.plot.saving_formats`) listed in each."""
+    out = []
+    for path in written:
+        if path.stem in _FIGURES and path.suffix.lstrip(".") in FIGURE_FORMATS:
+            out += [path.with_suffix(f".{fmt}") for fmt in formats]
+        else:
+            out.append(path)
+    return out
 
 
 def write_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
@@ -226,7 +259,8 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
 
 
 def save_compression(result: CompressionResult, directory: str | Path,
-                     profile_at: float | None = None) -> Path:
+                     profile_at: float | None = None,
+                     formats: tuple[str, ...] = ("png",)) -> Path:
     """Write every file of a compression study into ``directory`` (created if needed).
 
     Parameters
@@ -246,6 +280,7 @@ def save_compression(result: CompressionResult, directory: str | Path,
     """
     from . import plot  # matplotlib only when a figure is drawn
 
+    formats = figure_formats(formats)
     directory = Path(directory)
     _begin(directory)
     columns = result.columns()
@@ -258,14 +293,18 @@ def save_compression(result: CompressionResult, directory: str | Path,
         index = result.state_index(profile_at)
         profile = result.curvature_at(profile_at)
         hinges = result.hinge_curvatures_at(profile_at)
-        written += [write_csv(directory / "curvature.csv", profile),
-                    write_csv(directory / "hinge_curvature.csv", hinges),
-                    plot.curvature(profile, hinges, result.end_shortening[index],
-                                   directory / "curvature.png", result.design.units.length)]
+        with plot.saving_formats(formats):
+            written += [write_csv(directory / "curvature.csv", profile),
+                        write_csv(directory / "hinge_curvature.csv", hinges),
+                        plot.curvature(profile, hinges, result.end_shortening[index],
+                                       directory / "curvature.png",
+                                       result.design.units.length)]
         summary["profile_delta_L"] = float(result.end_shortening[index])
     if len(result.end_shortening):
-        written += [plot.compression_curve(result, directory / "compression.png"),
-                    plot.shapes(result, directory / "shapes.png")]
+        with plot.saving_formats(formats):
+            written += [plot.compression_curve(result, directory / "compression.png"),
+                        plot.shapes(result, directory / "shapes.png")]
+    written = _in_formats(written, formats)
     # last: the summary says the run is complete, and which files are its own
     summary["files"] = sorted(p.name for p in written)
     write_json(directory / "summary.json", summary)
@@ -332,7 +371,8 @@ def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
     }
 
 
-def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
+def save_landscape(result: LandscapeResult, directory: str | Path,
+                   formats: tuple[str, ...] = ("png",)) -> Path:
     """Write every file of a landscape study into ``directory`` (created if needed).
 
     Parameters
@@ -348,6 +388,7 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
     """
     from . import plot  # matplotlib only when a figure is drawn
 
+    formats = figure_formats(formats)
     directory = Path(directory)
     _begin(directory)
     columns = result.columns()
@@ -355,8 +396,10 @@ def save_landscape(result: LandscapeResult, directory: str | Path) -> Path:
                write_npz(directory / "states.npz",
                          {"states": _states(result, result.model.n_dof + 1), **columns})]
     if len(result.delta_T_star):
-        written += [plot.landscape_curves([result], directory / "landscape.png"),
-                    plot.mode_shapes(result, directory / "shapes.png")]
+        with plot.saving_formats(formats):
+            written += [plot.landscape_curves([result], directory / "landscape.png"),
+                        plot.mode_shapes(result, directory / "shapes.png")]
+    written = _in_formats(written, formats)
     summary = landscape_summary(result)  # last: the run is complete, these are its files
     summary["files"] = sorted(p.name for p in written)
     write_json(directory / "modes.json", summary)

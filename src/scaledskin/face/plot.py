@@ -10,6 +10,9 @@ returned. The ``path`` variants save a figure atomically.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -43,14 +46,35 @@ def new_figure(figsize=(6, 4), nrows: int = 1, ncols: int = 1, **subplots):
     return fig, fig.subplots(nrows, ncols, **subplots)
 
 
+#: the formats a study's figures are saved in, while :func:`saving_formats` is active
+#: (None: each figure in the format of its path's suffix)
+_FORMATS: ContextVar[tuple[str, ...] | None] = ContextVar("scaledskin_figure_formats",
+                                                          default=None)
+
+
+@contextmanager
+def saving_formats(formats: tuple[str, ...]) -> Iterator[None]:
+    """Within the block, every figure saved is written in each of ``formats`` (``png``,
+    ``svg``, ``pdf``), its path's suffix replaced."""
+    token = _FORMATS.set(tuple(formats))
+    try:
+        yield
+    finally:
+        _FORMATS.reset(token)
+
+
 def _save(fig: Figure, path: Path) -> Path:
-    """Save atomically (a temporary file renamed): no figure is seen cut short."""
+    """Save atomically (a temporary file renamed): no figure is seen cut short. In each
+    format of :func:`saving_formats` where one is active; returns the first one's path."""
     from .io import atomic
 
     path = Path(path)
-    with atomic(path) as partial:
-        fig.savefig(partial, dpi=130, format=path.suffix.lstrip(".") or "png")
-    return path
+    formats = _FORMATS.get() or (path.suffix.lstrip(".") or "png",)
+    paths = [path.with_suffix(f".{fmt}") for fmt in formats]
+    for target in paths:
+        with atomic(target) as partial:
+            fig.savefig(partial, dpi=130, format=target.suffix.lstrip("."))
+    return paths[0]
 
 
 def _colors(name: str, count: int) -> np.ndarray:
