@@ -221,3 +221,14 @@ def test_the_warm_up_reaches_both_studies_kernels():
     for kernel in (fast_newton.newton_kernel, contact_kernel.contact_terms_kernel,
                    contact_kernel.contact_energy_only):
         assert kernel.signatures, kernel
+
+
+def test_reproduce_writes_its_figures_in_the_formats_asked(tmp_path):
+    result = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path), "--only", "fig5",
+                                       "--format", "png,svg", "--quiet"])
+    assert result.exit_code == 0, result.output
+    # the panel and the study's own figures, each in both formats
+    assert (tmp_path / "fig5.svg").read_text().lstrip().startswith("<?xml")
+    assert (tmp_path / "fig5.png").stat().st_size > 1000
+    for name in ("landscape", "shapes"):
+        assert (tmp_path / "fig5" / "bare" / f"{name}.svg").is_file()

@@ -313,12 +313,15 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
 @click.option("--sensitivity", is_flag=True,
               help="also P7-P11 over the parameters the paper leaves unstated (t_m/L_m, "
               "E_ct/E; see `scaledskin sensitivity`): a sentence each in the report")
+@_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_plain: bool,
-                      tolerance: tuple[str, ...], sensitivity: bool, quiet: bool) -> None:
+                      tolerance: tuple[str, ...], sensitivity: bool, formats: str,
+                      quiet: bool) -> None:
     """Regenerate the paper's studies and write OUT/report.md beside the paper's numbers."""
     from .reproduce import STUDIES, reproduce
 
+    figures = _formats(formats)
     unknown = sorted(set(only) - set(STUDIES))
     if unknown:
         _fail(f"unknown study {', '.join(unknown)}; choose from {', '.join(STUDIES)}")
@@ -352,7 +355,7 @@ def reproduce_command(out: Path, only: tuple[str, ...], rigid_only: bool, no_pla
             report = reproduce(out, list(only) or None, calibrated=not rigid_only,
                                tolerances=overrides or None, progress=advance,
                                plain=not (rigid_only or no_plain),
-                               sensitivity=sensitivity)
+                               sensitivity=sensitivity, formats=figures)
     except OutputBusy as exc:
         _fail(f"--out {exc}")
     except OSError as exc:

@@ -30,20 +30,24 @@ from ..paper.findings import Finding
 from ..paper.tolerances import resolved
 from ..sweeps.workers import watch_parent
 from . import plot
-from .io import save, write_csv
+from .io import figure_formats, save, write_csv
 from .report import Report, write_report
 
 __all__ = ["CALIBRATED", "STUDIES", "reproduce", "run_study", "write_figure"]
 
 
-def write_figure(figure: Figure, out: Path) -> list[Finding]:
-    """Write a figure's results into their folders and its landscape panels as PNG.
+def write_figure(figure: Figure, out: Path,
+                 formats: tuple[str, ...] = ("png",)) -> list[Finding]:
+    """Write a figure's results into their folders and its panels, each figure in every
+    one of ``formats`` (``png``, ``svg``, ``pdf``).
 
     Parameters
     ----------
     figure : Figure
     out : Path
         Output directory; ``saved.folder`` and ``{panel.name}.png`` are relative to it.
+    formats : tuple of str
+        The figures' formats (:func:`.io.figure_formats`).
 
     Returns
     -------
@@ -52,12 +56,13 @@ def write_figure(figure: Figure, out: Path) -> list[Finding]:
     """
     for saved in figure.saved:
         options = {} if saved.profile_at is None else {"profile_at": saved.profile_at}
-        save(saved.result, out / saved.folder, **options)
-    for panel in figure.panels:
-        plot.landscape_curves(list(panel.results.values()), out / f"{panel.name}.png",
-                              labels=list(panel.results), title=panel.title)
-    for panel in figure.compression_panels:
-        write_compression_panel(panel, out)
+        save(saved.result, out / saved.folder, formats=formats, **options)
+    with plot.saving_formats(formats):
+        for panel in figure.panels:
+            plot.landscape_curves(list(panel.results.values()), out / f"{panel.name}.png",
+                                  labels=list(panel.results), title=panel.title)
+        for panel in figure.compression_panels:
+            write_compression_panel(panel, out)
     return list(figure.findings)
 
 
@@ -88,15 +93,16 @@ def write_compression_panel(panel: CompressionPanel, out: Path) -> list[Path]:
 
 
 def run_study(name: str, out: Path, bond: dict | None = None,
-              tolerances: dict | None = None, limits: dict | None = None) -> list[Finding]:
+              tolerances: dict | None = None, limits: dict | None = None,
+              formats: tuple[str, ...] = ("png",)) -> list[Finding]:
     """Compute the study ``name`` (with ``bond`` and ``limits`` on every scaled design, the
-    findings judged with ``tolerances``) and write its files into ``out``: one worker's
-    job. Each design computed is reported on the worker's queue (:func:`_worker_start`), if
-    it has one."""
+    findings judged with ``tolerances``) and write its files into ``out``, the figures in
+    ``formats``: one worker's job. Each design computed is reported on the worker's queue
+    (:func:`_worker_start`), if it has one."""
     queue = _QUEUE.get("queue")
     with nullcontext() if queue is None else reporting(lambda: queue.put(name)):
         return write_figure(STUDIES[name](bond=bond, tolerances=tolerances, limits=limits),
-                            out)
+                            out, formats)
 
 
 #: the worker's end of the progress queue (set by :func:`_worker_start`)
@@ -124,7 +130,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
               progress: Callable[[int, int, str], None] | None = None,
               workers: int = max(1, os.cpu_count() or 1),
               calibrated: bool = True, tolerances: dict | None = None,
-              plain: bool = True, sensitivity: bool = False) -> Report:
+              plain: bool = True, sensitivity: bool = False,
+              formats: tuple[str, ...] = ("png",)) -> Report:
     """Run the paper's studies (all, or those named in ``only``) into ``out``, with the
     rigid bond, (``calibrated``) with the calibrated one, and (``plain``) with the rigid
     bond and every limit off (the paper's plain model, files in ``out/no_limits``).
@@ -152,6 +159,8 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         Also run the findings P7-P11 over the grid of the two parameters the paper leaves
         unstated (:func:`.sensitivity.run_sensitivity`, default limits; files in
         ``out/sensitivity``): a sentence per finding in the report.
+    formats : tuple of str
+        The figures' formats: ``png``, ``svg``, ``pdf`` (:func:`.io.figure_formats`).
 
     Raises
     ------
@@ -165,6 +174,7 @@ def reproduce(out: str | Path, only: list[str] | None = None,
         ``out/report.md``.
     """
     used = resolved(tolerances)  # an unknown name fails here, before any study runs
+    formats = figure_formats(formats)  # so does an unknown format
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     # the report comes last: an old one must not stand beside this run's files
@@ -196,13 +206,13 @@ def reproduce(out: str | Path, only: list[str] | None = None,
     with ProcessPoolExecutor(max_workers=max(1, min(workers, 2 * len(names))),
                              mp_context=context,
                              initializer=_worker_start, initargs=(os.getpid(), queue)) as pool:
-        futures = {pool.submit(run_study, name, out, None, tolerances): (name, False)
-                   for name in names}
+        futures = {pool.submit(run_study, name, out, None, tolerances, None, formats):
+                   (name, False) for name in names}
         if plain:
             for name in names:
                 if name not in BARE_FIGURES:  # a limit changes nothing without scales
                     futures[pool.submit(run_study, name, out / PLAIN, None, tolerances,
-                                        NO_LIMITS)] = (name, "plain")
+                                        NO_LIMITS, formats)] = (name, "plain")
         if calibrated:
             futures[pool.submit(calibrated_bond)] = ("calibration", None)
         pending = set(futures)
@@ -219,7 +229,7 @@ def reproduce(out: str | Path, only: list[str] | None = None,
                         if other in BARE_FIGURES:  # no scales: the bond changes nothing
                             continue
                         extra = pool.submit(run_study, other, out / CALIBRATED, bond,
-                                            tolerances)
+                                            tolerances, None, formats)
                         futures[extra] = (other, True)
                         pending.add(extra)
                 elif kind == "plain":
