@@ -355,10 +355,10 @@ def _draw_landscapes(fig, results, labels=None, title=None) -> None:
             face = line.get_color() if mode.stable else "white"
             ax_u.plot(mode.delta_T_star, mode.U_star, "o", mec=line.get_color(), mfc=face, ms=6)
             ax_f.plot(mode.delta_T_star, 0.0, "o", mec=line.get_color(), mfc=face, ms=6)
-            if k == 0 and mode.kind:
+            if mode.kind:  # every curve's modes, each curve's names a row higher
                 ax_u.annotate(mode_label(mode.kind), (mode.delta_T_star, mode.U_star),
-                              fontsize=8, xytext=(0, 7), textcoords="offset points",
-                              ha="center")
+                              fontsize=7, xytext=(0, 7 + 9 * k), textcoords="offset points",
+                              ha="center", color=line.get_color())
     ax_f.axhline(0.0, color="0.5", lw=0.7)
     ax_u.set_ylabel(r"$U^* = U / U_0$")
     ax_f.set_ylabel(r"$F_T^* = F_T L_m^2 / EI$")
