@@ -2,6 +2,7 @@
 the mode a curve reached, the stretch past a limit drawn apart and named, modes written
 so that I_i and II differ, map axes with their quantities."""
 
+import numpy as np
 import pytest
 
 import scaledskin
@@ -72,3 +73,35 @@ def test_shapes_are_drawn_one_state_per_panel(strip):
     titles = [ax.get_title() for ax in fig.axes]
     assert len(titles) == 5 and all(t.endswith(" mm") for t in titles)
     assert [bool(ax.get_xlabel()) for ax in fig.axes] == [False] * 4 + [True]
+
+
+def test_every_paper_figure_has_units_modes_and_its_warnings():
+    # (every figure of the rigid-bond reproduce: about 3 s, its designs lock early)
+    # the figures of `make demo` built as reproduce draws them (rigid bond, default
+    # limits), read back: every axis of a compression says its unit, every curve labelled
+    # with a mode names the mode it reached, every curve that passes the strain limit has
+    # its dashed stretch, every landscape names its modes
+    from scaledskin.paper.figures import FIGURES
+
+    for name, build in FIGURES.items():
+        figure = build()
+        for panel in figure.compression_panels:
+            if panel.curvature_at is not None:
+                continue
+            fig = plot.compression_curves_figure(panel.results, panel.title)
+            ax = fig.axes[0]
+            assert ax.get_xlabel().endswith("(mm)") and ax.get_ylabel().endswith("(N)"), name
+            texts = _legend(fig)
+            for label, result in panel.results.items():
+                named = plot._named_mode(label)
+                if named is not None and result.mode is not None and named != result.mode:
+                    assert any("reached" in t for t in texts if t.startswith(label)), label
+                passes = np.asarray(result.membrane_strain) > result.design.limits.membrane_strain
+                assert passes.any() == any(t.startswith(f"{label}: past the membrane strain")
+                                           for t in texts), (name, label)
+        for panel in figure.panels:
+            fig = plot.landscape_figure(list(panel.results.values()), list(panel.results),
+                                        panel.title)
+            shown = {t.get_text() for t in fig.axes[0].texts}
+            for result in panel.results.values():
+                assert {plot.mode_label(m.kind) for m in result.modes} <= shown, name

@@ -417,13 +417,15 @@ def figure(result) -> Figure:
     from ..studies.landscape import LandscapeResult
 
     if isinstance(result, CompressionResult):
-        fig = Figure(figsize=(7, 7.6), layout="constrained")
-        top, bottom = fig.subfigures(2, 1, height_ratios=[4, 3.6])
+        shapes = 0.8 + PANEL_HEIGHT * max(min(5, len(result.states)), 1)
+        fig = Figure(figsize=(7, 4 + shapes), layout="constrained")
+        top, bottom = fig.subfigures(2, 1, height_ratios=[4, shapes])
         _draw_compression(top, result)
         _draw_shapes(bottom, result)
     elif isinstance(result, LandscapeResult):
-        fig = Figure(figsize=(7, 10), layout="constrained")
-        top, bottom = fig.subfigures(2, 1, height_ratios=[6.4, 3.6])
+        shapes = 0.8 + PANEL_HEIGHT * max(len(result.modes), 1)
+        fig = Figure(figsize=(7, 6.4 + shapes), layout="constrained")
+        top, bottom = fig.subfigures(2, 1, height_ratios=[6.4, shapes])
         _draw_landscapes(top, [result])
         _draw_mode_shapes(bottom, result)
     else:
