@@ -61,6 +61,7 @@ for sign in (1.0, -1.0):
     print("sign", sign, path.status, path.message[:80], "states", len(k))
     print("  first contact at kappa", k[first] if first is not None else None, "moment there", m[first] if first is not None else None)
     print("  k, M samples", [(round(a, 4), round(b, 2), c) for a, b, c in zip(k[::10], m[::10], n[::10])])
-t, tm, gap = 2.5, 1.4, 0.5
-pitch = 7.75 + 0.5
-print("closed form: gap closes at rotation per gap", gap / (t + tm / 2), "-> mean curvature", gap / (t + tm / 2) / pitch)
+t, tm, gap, gaps, length = 2.5, 1.4, 0.5, 7, 50.0
+turn = gap / (t + tm / 2)  # the rotation at which one gap closes, rad
+print("closed form: a gap closes at", turn, "rad; the", gaps, "gaps carry the whole turn:",
+      "kappa =", gaps * turn / length)
