@@ -43,3 +43,16 @@ def compute_or_die(task):
     if task.params.get("count") == 5:
         os._exit(9)
     return compute(task)
+
+
+def stored_count(store_path: Path) -> int:
+    """Rows committed so far (0 before the store exists), read while a sweep writes."""
+    from scaledskin.sweeps import open_store
+
+    if not store_path.exists():
+        return 0
+    try:
+        with open_store(store_path) as store:
+            return len(store)
+    except Exception:  # noqa: BLE001 - the writer may be creating the schema right now
+        return 0

@@ -10,7 +10,7 @@ import time
 import pytest
 
 from scaledskin.sweeps import load_sweep, open_store, sweep
-from sweep_files import write_sweep
+from sweep_files import stored_count, write_sweep
 
 pytestmark = pytest.mark.integration
 
@@ -57,19 +57,20 @@ def test_an_unreachable_scheduler_is_a_clear_error(monkeypatch):
         workers.DaskCluster("tcp://127.0.0.1:9")
 
 
-def _count(store_path) -> int:
-    if not store_path.exists():
-        return 0
-    try:
-        with open_store(store_path) as store:
-            return len(store)
-    except Exception:  # noqa: BLE001 - the writer may be creating the schema right now
-        return 0
-
-
 #: 16 quick designs (compressions of the both-faces family, about 0.1 s each)
 GRID = "t_star = [0.02, 0.03, 0.04, 0.05]\nd_star = [0.04, 0.06]\ncount = [2, 3]\n"
 COMPRESS = '\n[study]\nkind = "compress"\nto_star = 0.02\nsteps = 20\n'
+
+
+def _sweep_started(path, remote, cluster, rows: int = 2):
+    """The sweep command sent to ``cluster``, once ``rows`` designs are stored."""
+    proc = subprocess.Popen([sys.executable, "-m", "scaledskin.face.cli", "sweep", str(path),
+                             "--out", str(remote), "--scheduler", cluster.scheduler_address,
+                             "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    while stored_count(remote) < rows and proc.poll() is None:
+        time.sleep(0.01)
+    return proc
 
 
 def _process_cluster():
@@ -88,12 +89,7 @@ def test_a_worker_killed_mid_sweep_is_replaced_and_the_rows_are_the_local_ones(t
     sweep(load_sweep(path), local, workers=0)
     remote = tmp_path / "dask.sqlite"
     with _process_cluster() as cluster:
-        proc = subprocess.Popen([sys.executable, "-m", "scaledskin.face.cli", "sweep",
-                                 str(path), "--out", str(remote), "--scheduler",
-                                 cluster.scheduler_address, "--quiet"],
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        while _count(remote) < 2 and proc.poll() is None:
-            time.sleep(0.01)
+        proc = _sweep_started(path, remote, cluster)
         pids = [w.pid for w in cluster.scheduler.workers.values()
                 if getattr(w, "pid", None)] or [
             p.pid for p in psutil.Process().children(recursive=True)
@@ -115,12 +111,7 @@ def test_a_lost_cluster_stops_the_sweep_with_what_finished_stored(tmp_path):
     remote = tmp_path / "dask.sqlite"
     cluster = _process_cluster()
     try:
-        proc = subprocess.Popen([sys.executable, "-m", "scaledskin.face.cli", "sweep",
-                                 str(path), "--out", str(remote), "--scheduler",
-                                 cluster.scheduler_address, "--quiet"],
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        while _count(remote) < 2 and proc.poll() is None:
-            time.sleep(0.01)
+        proc = _sweep_started(path, remote, cluster)
     finally:
         cluster.close()
     out, err = proc.communicate(timeout=300)

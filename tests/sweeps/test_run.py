@@ -17,7 +17,7 @@ import pytest
 
 from scaledskin.sweeps import load_sweep, open_store, sweep
 from scaledskin.sweeps.store import StoreBusy
-from sweep_files import write_sweep
+from sweep_files import stored_count, write_sweep
 
 pytestmark = pytest.mark.integration
 
@@ -48,17 +48,6 @@ def _rows(store_path):
                  "curves": _digest(store.curves(r["id"]))} for r in store.records()]
 
 
-def _count(store_path) -> int:
-    """Rows committed so far (0 before the store exists), read while a sweep writes."""
-    if not store_path.exists():
-        return 0
-    try:
-        with open_store(store_path) as store:
-            return len(store)
-    except Exception:  # noqa: BLE001 - the writer may be creating the schema right now
-        return 0
-
-
 def _cli(*args):
     return [sys.executable, "-m", "scaledskin.face.cli", *map(str, args)]
 
@@ -82,7 +71,7 @@ def test_a_sweep_killed_three_times_ends_with_the_rows_of_one_run(tmp_path):
         proc = subprocess.Popen(_cli("sweep", path, "--out", store, "--workers", 1, "--quiet"),
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 60
-        while _count(store) < target and proc.poll() is None and time.monotonic() < deadline:
+        while stored_count(store) < target and proc.poll() is None and time.monotonic() < deadline:
             time.sleep(0.01)
         time.sleep(extra)
         proc.send_signal(signal.SIGKILL)
@@ -251,7 +240,7 @@ def _ctrl_c_and_restart(path, expected, store, workers, target, extra, sig=signa
                                  "--quiet"), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True)
     deadline = time.monotonic() + 90
-    while _count(store) < target and proc.poll() is None and time.monotonic() < deadline:
+    while stored_count(store) < target and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.005)
     time.sleep(extra)
     if sig == signal.SIGINT:
@@ -304,7 +293,7 @@ def test_workers_exit_when_the_sweep_is_killed(tmp_path):
     proc = subprocess.Popen(_cli("sweep", path, "--out", store, "--workers", 2, "--quiet"),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 60
-    while _count(store) < 2 and proc.poll() is None and time.monotonic() < deadline:
+    while stored_count(store) < 2 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)
     children = psutil.Process(proc.pid).children(recursive=True)
     assert children  # the worker processes
