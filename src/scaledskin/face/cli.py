@@ -393,12 +393,14 @@ def sensitivity_command(out: Path, thickness: tuple[float, ...], modulus: tuple[
     studies (membrane thickness t_m/L_m, contact modulus ratio E_ct/E): where each holds.
     The defaults stay the experiment's; this measures, it does not tune."""
     from ..paper.sensitivity import MODULUS_RATIOS, NORMALISED, THICKNESS_STARS
-    from .sensitivity import run_sensitivity, write_sensitivity
+    from ..sweeps.workers import default_workers
+    from .sensitivity import check_grid, run_sensitivity, write_sensitivity
 
     thickness, modulus = thickness or THICKNESS_STARS, modulus or MODULUS_RATIOS
-    bad = [v for v in (*thickness, *modulus) if not (v > 0.0 and v < float("inf"))]
-    if bad:
-        _fail(f"--thickness-star and --modulus-ratio take positive numbers, not {bad[0]:g}")
+    try:
+        check_grid(thickness, modulus)
+    except ValueError as exc:
+        _fail(f"--thickness-star and --modulus-ratio: {exc}")
     _out_folder(out)
     _exit_on_signals(out)
     _warm_kernels(quiet)
@@ -406,7 +408,7 @@ def sensitivity_command(out: Path, thickness: tuple[float, ...], modulus: tuple[
     try:
         with tqdm(total=jobs, desc="sensitivity", unit="figure", disable=quiet) as bar:
             result = run_sensitivity(thickness, modulus, plain=plain,
-                                     workers=os.cpu_count() or 1 if workers is None
+                                     workers=default_workers() if workers is None
                                      else workers,
                                      progress=lambda done, total: bar.update(done - bar.n))
         write_sensitivity(result, out)

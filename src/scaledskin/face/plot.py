@@ -116,8 +116,7 @@ def _compression_axes(ax, result: CompressionResult, label=None, color=None, mar
     if named is not None and result.mode is not None and named != result.mode:
         text += f" (reached {mode_label(result.mode)})"
     limit = result.design.limits.membrane_strain
-    strain = np.asarray(getattr(result, "membrane_strain", np.zeros(0)), dtype=float)
-    past = np.nonzero(strain > limit)[0] if len(strain) == len(result.force) else []
+    past = np.nonzero(np.asarray(result.membrane_strain, dtype=float) > limit)[0]
     # solid through the last state within the limit, dashed from there on (a compression
     # that locks at the limit has one state beyond it: one dashed segment)
     end = max(int(past[0]) - 1, 0) if len(past) else len(result.force)
@@ -182,20 +181,19 @@ def compression_curves_figure(results: dict[str, CompressionResult],
 def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=None):
     """Draw the membrane centre line, the scales, the clamp jaws (grey) and the contact
     points of one state."""
-    line = model.node_positions(q)
+    from .geometry import state_geometry  # the outlines the export writes, drawn
+
+    geometry = state_geometry(model, q)
+    line = geometry.membrane
     ax.plot(line[:, 0], line[:, 1], "-", color=color, lw=1.5, label=label)
-    for jaw in model.jaws:
-        verts = q[jaw.dofs[:2]] + jaw.polygons[0] @ rotation(q[jaw.dofs[2]]).T
+    for _, verts in geometry.jaws:
         ax.add_patch(Polygon(verts, closed=True, fc="0.6", ec="0.3", lw=0.5, alpha=0.25))
     for body in model.rigid_bodies:
-        centre = q[body.dofs[:2]]
-        turn = rotation(q[body.dofs[2]])
         if body.rigid_membrane:
-            edges = centre + body.edge_offsets @ turn.T
+            edges = q[body.dofs[:2]] + body.edge_offsets @ rotation(q[body.dofs[2]]).T
             ax.plot(edges[:, 0], edges[:, 1], "-", color=color, lw=2.5)
-        for poly in body.polygons:
-            verts = centre + poly @ turn.T
-            ax.add_patch(Polygon(verts, closed=True, fc=color, ec="k", lw=0.5, alpha=0.35))
+    for _, verts in geometry.scales:
+        ax.add_patch(Polygon(verts, closed=True, fc=color, ec="k", lw=0.5, alpha=0.35))
     for contact in contacts:
         ax.plot(*contact.point, "o", color="C3", ms=3)
 
@@ -213,6 +211,11 @@ def _shape_axes(ax, design, title: str) -> None:
 PANEL_HEIGHT = 1.45
 
 
+def _stack_height(count: int) -> float:
+    """Height (inches) of a stack of ``count`` shape panels with its title."""
+    return 0.8 + PANEL_HEIGHT * max(count, 1)
+
+
 def _stack(fig, count: int):
     """``count`` axes one above the other, sharing x (one state each: overlaid, five
     translucent states could not be told apart)."""
@@ -220,11 +223,18 @@ def _stack(fig, count: int):
     return list(axes)
 
 
+def _finish_stack(fig, axes, title: str) -> None:
+    """One x label, under the stack, and the stack's title."""
+    for ax in axes[:-1]:
+        ax.set_xlabel("")
+    fig.suptitle(title, fontsize=10)
+
+
 def shapes_figure(result: CompressionResult, count: int = 5) -> Figure:
     """Deformed shapes at ``count`` states evenly spread over the run, one panel each (red
     dots: contacts)."""
-    n = min(count, len(result.states)) or 1
-    fig = Figure(figsize=(7, 0.8 + PANEL_HEIGHT * n), layout="constrained")
+    fig = Figure(figsize=(7, _stack_height(min(count, len(result.states)))),
+                 layout="constrained")
     _draw_shapes(fig, result, count)
     return fig
 
@@ -238,9 +248,7 @@ def _draw_shapes(fig, result: CompressionResult, count: int = 5) -> None:
         draw_state(ax, result.model, result.states[i], color=color, contacts=result.contacts[i])
         _shape_axes(ax, result.design, rf"$\delta_L$ = {result.end_shortening[i]:.3g} "
                     f"{length}")
-    for ax in axes[:-1]:  # one x label, under the stack
-        ax.set_xlabel("")
-    fig.suptitle("deformed shapes (red: contacts)", fontsize=10)
+    _finish_stack(fig, axes, "deformed shapes (red: contacts)")
 
 
 def shapes(result: CompressionResult, path: Path, count: int = 5) -> Path:
@@ -382,8 +390,7 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
 def mode_shapes_figure(result: LandscapeResult) -> Figure:
     """The shape at each mode found along the probe, one panel each, at the mode's own
     equilibrium state (the probe state nearest it)."""
-    fig = Figure(figsize=(7, 0.8 + PANEL_HEIGHT * max(len(result.modes), 1)),
-                 layout="constrained")
+    fig = Figure(figsize=(7, _stack_height(len(result.modes))), layout="constrained")
     _draw_mode_shapes(fig, result)
     return fig
 
@@ -400,9 +407,7 @@ def _draw_mode_shapes(fig, result: LandscapeResult) -> None:
                     f"{mode.delta_T_star:+.3f} ({mode.verdict})")
     if not result.modes:
         _shape_axes(axes[0], result.design, "no mode found along the probe")
-    for ax in axes[:-1]:  # one x label, under the stack
-        ax.set_xlabel("")
-    fig.suptitle("modes along the probe (red: contacts)", fontsize=10)
+    _finish_stack(fig, axes, "modes along the probe (red: contacts)")
 
 
 def mode_shapes(result: LandscapeResult, path: Path) -> Path:
@@ -417,13 +422,13 @@ def figure(result) -> Figure:
     from ..studies.landscape import LandscapeResult
 
     if isinstance(result, CompressionResult):
-        shapes = 0.8 + PANEL_HEIGHT * max(min(5, len(result.states)), 1)
+        shapes = _stack_height(min(5, len(result.states)))
         fig = Figure(figsize=(7, 4 + shapes), layout="constrained")
         top, bottom = fig.subfigures(2, 1, height_ratios=[4, shapes])
         _draw_compression(top, result)
         _draw_shapes(bottom, result)
     elif isinstance(result, LandscapeResult):
-        shapes = 0.8 + PANEL_HEIGHT * max(len(result.modes), 1)
+        shapes = _stack_height(len(result.modes))
         fig = Figure(figsize=(7, 6.4 + shapes), layout="constrained")
         top, bottom = fig.subfigures(2, 1, height_ratios=[6.4, shapes])
         _draw_landscapes(top, [result])

@@ -31,7 +31,25 @@ from ..paper.sensitivity import (
 from . import plot
 from .io import atomic, write_csv
 
-__all__ = ["run_sensitivity", "write_sensitivity"]
+__all__ = ["check_grid", "run_sensitivity", "write_sensitivity"]
+
+
+def check_grid(thickness_stars: Sequence[float],
+               modulus_ratios: Sequence[float]) -> list[tuple[float, float]]:
+    """The grid's points ``(t_m / L_m, E_ct / E)``, checked.
+
+    Raises
+    ------
+    ValueError
+        An empty grid, or a value that is not a positive number.
+    """
+    grid = [(float(t), float(e)) for t in thickness_stars for e in modulus_ratios]
+    if not grid:
+        raise ValueError("the grid is empty: give at least one t_m/L_m and one E_ct/E")
+    bad = [v for point in grid for v in point if not (np.isfinite(v) and v > 0.0)]
+    if bad:
+        raise ValueError(f"t_m/L_m and E_ct/E must be positive numbers, not {bad[0]:g}")
+    return grid
 
 
 def run_sensitivity(thickness_stars: Sequence[float] = THICKNESS_STARS,
@@ -61,12 +79,7 @@ def run_sensitivity(thickness_stars: Sequence[float] = THICKNESS_STARS,
     ValueError
         An empty grid, or a value that is not a positive number.
     """
-    grid = [(float(t), float(e)) for t in thickness_stars for e in modulus_ratios]
-    if not grid:
-        raise ValueError("the grid is empty: give at least one t_m/L_m and one E_ct/E")
-    bad = [v for point in grid for v in point if not (np.isfinite(v) and v > 0.0)]
-    if bad:
-        raise ValueError(f"t_m/L_m and E_ct/E must be positive numbers, not {bad[0]!r}")
+    grid = check_grid(thickness_stars, modulus_ratios)
     limits = NO_LIMITS if plain else None
     jobs = [(figure, t, e) for t, e in grid for figure in NORMALISED]
     results: dict[tuple[str, float, float], list] = {}

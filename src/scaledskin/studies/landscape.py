@@ -622,8 +622,9 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
              + _folds(across, model, y0, u0, reverse=False))
     folds = folds[::-1] if flip else folds
     status = _status(across, outward, past_mirror)
-    message = "; ".join(f"{name} sweep: {_said(p, name, past_mirror)}" for name, p in
-                        (("across", across), ("outward", outward)) if p.message)
+    message = "; ".join(f"{name} sweep: {_sweep_message(p, name, past_mirror)}"
+                        for name, p in (("across", across), ("outward", outward))
+                        if p.message)
     return LandscapeResult(
         design=design, model=model, end_shortening_star=star, delta_T_star=t_star,
         F_T_star=f_star, U_star=u_star,
@@ -636,7 +637,7 @@ def _assemble(design, model, probe, start, u0, across, outward, y0, settings, st
     )
 
 
-def _said(path, name: str, past_mirror: bool) -> str:
+def _sweep_message(path, name: str, past_mirror: bool) -> str:
     """A sweep's message as the landscape reports it. A limit met where the probe only
     adds context (the across sweep past the mirrored mode I, or the outward sweep) ends
     that sweep but is no jam of the design: said as where the sweep stopped, so that a
