@@ -464,3 +464,23 @@ def test_a_polygon_of_two_vertices_is_refused(top):
     flat = dataclasses.replace(top.rigid_bodies[0], polygons=(np.zeros((2, 2)),))
     with pytest.raises(ValueError, match="n >= 3"):
         ck.pack_bodies((flat,))
+
+
+def test_two_clamp_jaws_are_never_a_pair():
+    """A jaw stands for its clamp's face against the end scales: the broad phase drops a
+    pair of two jaws (the bodies from ``first_jaw`` on) and keeps every pair with a scale,
+    whatever the boxes say (a strip bent near a full turn brings its clamps round to each
+    other: an imbricated chain of 17 scales 'locked' on its jaws at kappa L_m = 4.4)."""
+    from scaledskin.model.contact_broad import without_jaw_pairs
+
+    pairs = np.array([[0, 1], [0, 3], [1, 2], [2, 3], [3, 4]], dtype=np.int64)
+    kept = without_jaw_pairs(pairs, 3)
+    np.testing.assert_array_equal(kept, [[0, 1], [0, 3], [1, 2], [2, 3]])
+    np.testing.assert_array_equal(without_jaw_pairs(pairs, 2**62), pairs)
+
+
+def test_contact_set_knows_where_the_jaws_begin(paper_experiment):
+    model = build_model(paper_experiment)
+    packed = ck.ContactSet.from_model(model)
+    assert len(model.jaws) > 0
+    assert packed.first_jaw == len(model.rigid_bodies) == packed.n_bodies - len(model.jaws)

@@ -1,7 +1,7 @@
 """Imbricated thin scales on hinges under pure bending against the closed-form kinematics
 of the scale-covered-beam literature (issue 20; the derivation is ``docs/imbricated.md``).
 
-    .venv/bin/python docs/tools/imbricated_validation.py [--quick]
+    .venv/bin/python docs/tools/imbricated_validation.py [--quick] [--plate L] [--count N]
 
 A long strip (41 scales at a pitch of 2 mm, plates 16 mm long and 0.1 mm thick, feet of
 0.5 mm, hinges of 0.5 N mm / rad, a membrane 1 mm thick of modulus 450 MPa, so that the
@@ -11,7 +11,13 @@ locking curvature (where the tangent stiffness first exceeds ten times the free 
 against the same criterion on the energy law, with the kinematic lock beside it; the turn
 of the first scale (the end of the chain where it is periodic) and of the mid-span scale
 against the periodic kinematics; and the moment against the energy law. Prints a Markdown
-table; about 10 minutes on one core (``--quick``: engagement only, 1).
+table; about 10 minutes on one core (``--quick``: engagement only, 1). ``--plate 6 --count
+17`` runs the shorter plates of the second table of ``docs/imbricated.md`` (2 minutes).
+
+The last column measures the non-periodic engagement: the turn deficit of scale ``i``
+against the periodic law, ``1 - turn_i / turn``, falls geometrically from the free end
+(the last scale) toward the first; its ratio from one scale to the next is fitted over the
+scales whose deficit lies between 2 % and 100 % at a quarter of the way to the lock.
 """
 
 from __future__ import annotations
@@ -26,7 +32,12 @@ from scipy.optimize import brentq
 import scaledskin
 from scaledskin.studies.bend import bend
 
-COUNT, PITCH, FOOT, PLATE, T, TM, E, K, W = 41, 2.0, 0.5, 16.0, 0.1, 1.0, 450.0, 0.5, 10.0
+def _option(name: str, default: float) -> float:
+    return float(sys.argv[sys.argv.index(name) + 1]) if name in sys.argv else default
+
+
+COUNT, PLATE = int(_option("--count", 41)), _option("--plate", 16.0)
+PITCH, FOOT, T, TM, E, K, W = 2.0, 0.5, 0.1, 1.0, 450.0, 0.5, 10.0
 LENGTH = COUNT * PITCH + 4.0
 EI = E * W * TM**3 / 12.0
 
@@ -95,12 +106,23 @@ def _pct(model, closed):
     return f"{closed:.4g} / {model:.4g} ({model / closed - 1:+.1%})"
 
 
+def _decay(result, theta0: float, kappa: float) -> float:
+    """The geometric ratio of the turn deficit from one scale to the next toward the first,
+    fitted (least squares on the log) where the deficit lies between 2 % and 100 %."""
+    i = _at(result, kappa)
+    deficit = 1.0 - result.relative_rotation[i] / (inclination_at(theta0, result.curvature[i])
+                                                   - theta0)
+    index = np.arange(len(deficit))
+    use = (deficit > 0.02) & (deficit < 1.0)
+    return float(np.exp(-np.polyfit(index[use], np.log(deficit[use]), 1)[0]))
+
+
 def main(quick: bool) -> None:
     print("| inclination | engagement, mid-span | lock: 10 x EI stiffness, energy law / "
           "model (kinematic lock) | turn of the first scale at 1/2, 3/4 of the way to the "
           "lock | turn of the mid-span scale at 1/2, 3/4 | M at 1/4, 3/4: energy law / model "
-          "| states, s |")
-    print("|---|---|---|---|---|---|---|")
+          "| deficit ratio per scale from the free end | states, s |")
+    print("|---|---|---|---|---|---|---|---|")
     k_lock = lock()
     mid = COUNT // 2
     for degrees in (10.0, 15.0, 20.0):
@@ -130,6 +152,7 @@ def main(quick: bool) -> None:
                 i = _at(result, k_e + frac * (k_lock - k_e))
                 cells.append(_pct(result.moment[i], moment_law(theta0, result.curvature[i])))
             row.append("; ".join(cells))
+            row.append(f"{_decay(result, theta0, k_e + 0.25 * (k_lock - k_e)):.3f}")
         row.append(f"{len(result.curvature)}, {seconds:.0f}")
         print("| " + " | ".join(row) + " |", flush=True)
 

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from .beam import _set_add, _set_energy
-from .contact_broad import body_boxes, candidate_pairs
+from .contact_broad import body_boxes, candidate_pairs, without_jaw_pairs
 from .contact_kernel import contact_energy_only
 from .probe import _terms as _probe_terms
 
@@ -30,10 +30,11 @@ __all__ = ["CompiledPotential", "compiled_potential", "potential_energy", "poten
 @njit(cache=True, error_model="numpy")
 def _contact_energy(data, q):
     (_, _, _, _, _, _, _, _, _, _, body_dofs, poly_ref, poly_nv, poly_length, body_first_poly,
-     body_modulus, law, _) = data
+     body_modulus, law, _, first_jaw) = data
     if body_dofs.shape[0] < 2:
         return 0.0
-    pairs = candidate_pairs(body_boxes(q, body_dofs, poly_ref, poly_nv, body_first_poly))
+    pairs = without_jaw_pairs(candidate_pairs(
+        body_boxes(q, body_dofs, poly_ref, poly_nv, body_first_poly)), first_jaw)
     return contact_energy_only(q, body_dofs, poly_ref, poly_nv, poly_length, body_first_poly,
                                body_modulus, pairs, law[0], law[1], law[2], law[3], law[4])
 
@@ -110,7 +111,8 @@ def compiled_potential(model) -> CompiledPotential | None:
                    np.zeros(1, dtype=np.int64), np.zeros(0), np.ones(5))
     layout = model.layouts.base
     data = (beams.dofs, beams.offsets, beams.l0, beams.cos0, beams.sin0, beams.ea, beams.ei,
-            probe_dofs, probe_offset, probe_k, *contact, layout.position)
+            probe_dofs, probe_offset, probe_k, *contact, layout.position,
+            len(model.rigid_bodies))
 
     def evaluation(parts, gradient, band):
         u_m, u_p = float(parts[0]), float(parts[1])

@@ -13,7 +13,7 @@ import numpy as np
 
 from .rigid import place
 
-__all__ = ["body_boxes", "candidate_pairs"]
+__all__ = ["body_boxes", "candidate_pairs", "without_jaw_pairs"]
 
 @numba.njit(cache=True, error_model="numpy")
 def body_boxes(q, body_dofs, poly_ref, poly_nv, body_first_poly):
@@ -154,3 +154,18 @@ def _counting_sort(src, dst, column, n):
         slot = start[src[r, column]]
         start[src[r, column]] += 1
         dst[slot, 0], dst[slot, 1] = src[r, 0], src[r, 1]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def without_jaw_pairs(pairs, first_jaw):
+    """``pairs`` (n_c, 2), ``i < j``, less those of two clamp jaws (both ``>= first_jaw``,
+    the jaws last among the bodies): a jaw stands for its clamp's face against the end
+    scales, and two jaws meet only when a bend brings the clamps round to each other (the
+    strip near a full turn), which no rig's clamps are modelled to do."""
+    keep = 0
+    out = np.empty_like(pairs)
+    for r in range(pairs.shape[0]):
+        if pairs[r, 0] < first_jaw:
+            out[keep, 0], out[keep, 1] = pairs[r, 0], pairs[r, 1]
+            keep += 1
+    return out[:keep]

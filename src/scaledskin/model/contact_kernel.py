@@ -58,7 +58,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numba
 import numpy as np
 
-from .contact_broad import _boxes_overlap, body_boxes, candidate_pairs
+from .contact_broad import _boxes_overlap, body_boxes, candidate_pairs, without_jaw_pairs
 from .rigid import place
 
 if TYPE_CHECKING:
@@ -626,6 +626,9 @@ class ContactSet:
     c2: float
     regularization: float
     facing_tolerance: float = FACING_TOLERANCE
+    #: the first clamp jaw among the bodies (they come last): two jaws never touch
+    #: (:func:`.contact_broad.without_jaw_pairs`); the default, none
+    first_jaw: int = 2**62
 
     @classmethod
     def from_model(cls, model: Model) -> ContactSet:
@@ -636,7 +639,8 @@ class ContactSet:
             raise ValueError(f"regularization must be > 0 (got {law.regularization})")
         return cls(*pack_bodies(model.contact_bodies), width=float(model.design.membrane.width),
                    c1=float(law.c1), c2=float(law.c2),
-                   regularization=float(law.regularization))
+                   regularization=float(law.regularization),
+                   first_jaw=len(model.rigid_bodies))
 
     @property
     def n_bodies(self) -> int:
@@ -648,8 +652,9 @@ class ContactSet:
                           self.poly_ref, self.poly_nv, self.body_first_poly)
 
     def pairs(self, q: np.ndarray) -> np.ndarray:
-        """(n_c, 2) int64 candidate pairs of bodies at ``q`` (:func:`candidate_pairs`)."""
-        return candidate_pairs(self.boxes(q))
+        """(n_c, 2) int64 candidate pairs of bodies at ``q`` (:func:`candidate_pairs`), two
+        clamp jaws excepted."""
+        return without_jaw_pairs(candidate_pairs(self.boxes(q)), self.first_jaw)
 
     def energy(self, q: np.ndarray, pairs: np.ndarray | None = None) -> float:
         """Contact energy (force * length) over ``pairs`` (default: :meth:`pairs` at ``q``)."""
