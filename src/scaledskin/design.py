@@ -175,6 +175,10 @@ class ScaleGroup(_Frozen):
     inclination: Annotated[float, _Number, Field(gt=0, lt=90, allow_inf_nan=False,
                                                 strict=True)] | None = None
     plate_length: PositiveFloat | None = None
+    #: Coulomb's coefficient of the scales' faces (dimensionless, >= 0; 0: frictionless,
+    #: the paper's model); two scales touch with the smaller of their coefficients
+    #: (:mod:`scaledskin.model.friction`)
+    friction: Annotated[float, _Number, Field(ge=0, allow_inf_nan=False, strict=True)] = 0.0
 
     @model_validator(mode="after")
     def _one_shape(self) -> ScaleGroup:

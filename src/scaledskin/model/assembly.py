@@ -54,6 +54,7 @@ class Body:
     edge_offsets: np.ndarray  # (2, 2): the bonded membrane's ends relative to the reference
     rigid_membrane: bool = True  # False: a scale on a compliant bond, the membrane beneath
     faces: tuple[str, ...] = ()  # faces its scales are on
+    frictions: tuple[float, ...] = ()  # Coulomb's coefficient of each polygon (none: 0)
 
 
 @dataclass(frozen=True)
@@ -211,7 +212,8 @@ def _make_body(numbering, design, s0, s1, scales, is_clamp) -> Body:
     edges = np.array([[x[1], y[1]], [x[2], y[2]]]) - reference
     return Body(numbering.take(), reference, (s0, s1), polygons,
                 tuple(s.contact_length for s in scales), tuple(s.contact_modulus for s in scales),
-                is_clamp, edges, faces=tuple(sorted({s.face for s in scales})))
+                is_clamp, edges, faces=tuple(sorted({s.face for s in scales})),
+                frictions=tuple(s.friction for s in scales))
 
 
 def clamp_jaws(design: Design, left: Body, right: Body,
@@ -287,7 +289,8 @@ def _jaw(design: Design, clamp: Body, outward: float, on_face: list[ScalePlaceme
                       [x0 + extent, band[1]], [x0, band[1]]])  # counter-clockwise
     return dataclasses.replace(clamp, polygons=(local @ rotation(angle).T,),
                                scale_lengths=(end.contact_length,),
-                               contact_moduli=(end.contact_modulus,), faces=(end.face,))
+                               contact_moduli=(end.contact_modulus,), faces=(end.face,),
+                               frictions=(end.friction,))
 
 
 def _clear_face(polygons: list[np.ndarray], band: tuple[float, float], outward: float,

@@ -18,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .contact_kernel import ContactSet, ContactTable
+from .friction import FrictionSet
 
 __all__ = ["ContactElements", "ContactTerms"]
 
@@ -36,14 +37,17 @@ class ContactTerms(NamedTuple):
 @dataclass(frozen=True, eq=False)
 class ContactElements:
     """The contact of a model's rigid bodies and clamp jaws (``packed``: the kernel's
-    arrays and law)."""
+    arrays and law; ``friction``: Coulomb friction at its points, None where every scale
+    is frictionless, :mod:`.friction`)."""
 
     packed: ContactSet
     kind: str = "contact"
+    friction: FrictionSet | None = None
 
     @classmethod
     def from_model(cls, model) -> ContactElements:
-        return cls(ContactSet.from_model(model))
+        packed = ContactSet.from_model(model)
+        return cls(packed, friction=FrictionSet.from_model(model, packed))
 
     def energy(self, q: np.ndarray) -> float:
         """Contact energy at ``q``, force length (no derivatives)."""

@@ -17,7 +17,8 @@ import numpy as np
 from .assembly import Model
 from .contact import BodyContact
 from .contact_kernel import ContactTable
-from .tangent import BandedTangent, add_terms
+from .friction import FrictionHistory, FrictionTerms
+from .tangent import BandedTangent, add_skew, add_terms
 
 __all__ = ["Evaluation", "dense_hessian", "element_coordinates", "energy", "evaluate"]
 
@@ -27,9 +28,11 @@ class Evaluation:
     """The potential at one state.
 
     ``energy`` = ``membrane_energy`` (beams and bonds) + ``contact_energy`` +
-    ``probe_energy`` (the probe spring and any dead load's potential; force length);
-    ``gradient`` (n_dof,); ``tangent`` the free-free Hessian
-    (:class:`~.tangent.BandedTangent`, or None); ``contacts`` the penetrating vertices.
+    ``probe_energy`` (the probe spring and any dead load's potential) + ``friction_energy``
+    (the stick springs', :mod:`.friction`; force length); ``gradient`` (n_dof,);
+    ``tangent`` the free-free Hessian (:class:`~.tangent.BandedTangent`, or None; with
+    friction its skew part too); ``contacts`` the penetrating vertices; ``friction`` the
+    frictional terms (:class:`~.friction.FrictionTerms`) where friction acts.
     """
 
     energy: float
@@ -39,6 +42,8 @@ class Evaluation:
     tangent: BandedTangent | None
     contact_table: ContactTable | None = None
     probe_energy: float = 0.0
+    friction_energy: float = 0.0
+    friction: FrictionTerms | None = None
 
     @property
     def n_contacts(self) -> int:
@@ -74,8 +79,11 @@ def _add(element_set, q, position, gradient, band) -> float:
     return u
 
 
-def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True) -> Evaluation:
-    """Energy, gradient and (optionally) the banded free-free tangent at ``q``."""
+def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True,
+             friction: FrictionHistory | None = None) -> Evaluation:
+    """Energy, gradient and (optionally) the banded free-free tangent at ``q``; with a
+    frictional model, ``friction`` the history of the last converged state (None: no
+    friction is evaluated)."""
     contact = model.contact.terms(q, with_hessian) if model.contact is not None else None
     layout = model.layouts.layout(None if contact is None else contact.dofs)
     gradient = np.zeros(model.n_dof)
@@ -94,9 +102,24 @@ def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True) -> Evaluati
                       contact.hessian if with_hessian else _NO_HESSIAN, layout.position,
                       gradient, band)
         u_c, table = contact.energy, contact.table
-    return Evaluation(u_m + u_c + u_p, u_m, u_c, gradient,
-                      BandedTangent(band, layout.order) if with_hessian else None,
-                      table, u_p)
+    terms, u_f, skew = None, 0.0, None
+    if friction is not None and contact is not None and model.contact.friction is not None:
+        terms = model.contact.friction.terms(q, table, friction, with_hessian)
+        u_f = terms.energy
+        if len(terms.dofs):
+            h_f = terms.tangent
+            add_terms(terms.dofs, terms.gradient,
+                      0.5 * (h_f + h_f.transpose(0, 2, 1)) if with_hessian else _NO_HESSIAN,
+                      layout.position, gradient, band)
+            if with_hessian:
+                skew = np.zeros_like(band)
+                add_skew(terms.dofs, 0.5 * (h_f - h_f.transpose(0, 2, 1)), layout.position,
+                         skew)
+        else:
+            terms = None
+    return Evaluation(u_m + u_c + u_p + u_f, u_m, u_c, gradient,
+                      BandedTangent(band, layout.order, skew) if with_hessian else None,
+                      table, u_p, u_f, terms)
 
 
 _NO_BAND = np.zeros((1, 0))

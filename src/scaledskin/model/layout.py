@@ -49,6 +49,8 @@ class ScalePlacement:
     #: the length ``L`` the contact law scales with when this scale is penetrated: the
     #: bonded base, or an imbricated scale's plate (0: the base)
     plate_length: float = 0.0
+    #: Coulomb's coefficient of its faces (its group's ``friction``)
+    friction: float = 0.0
 
     @property
     def x1(self) -> float:
@@ -161,7 +163,7 @@ def placements(design: Design) -> tuple[ScalePlacement, ...]:
             for x0 in starts:
                 result.append(
                     ScalePlacement(face, x0, length, group.thickness, group.contact_modulus,
-                                   group_index, outline, plate)
+                                   group_index, outline, plate, group.friction)
                 )
     return tuple(sorted(result, key=lambda s: (s.face, s.x0)))
 

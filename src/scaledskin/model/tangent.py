@@ -22,19 +22,23 @@ import scipy.sparse
 from numba import njit
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-__all__ = ["BandedTangent", "LayoutCache", "TangentLayout", "add_terms"]
+__all__ = ["BandedTangent", "LayoutCache", "TangentLayout", "add_skew", "add_terms"]
 
 
 @dataclass(frozen=True, eq=False)
 class BandedTangent:
-    """A symmetric matrix on the free DOFs in lower band storage.
+    """A matrix on the free DOFs in lower band storage: its symmetric part, and any skew
+    part beside it (friction's, :mod:`.friction`).
 
     ``band`` (kd + 1, m); ``order`` (m,) the free-DOF index (into the model's ``free_dofs``)
-    stored at each band position, or ``None`` for the identity.
+    stored at each band position, or ``None`` for the identity; ``skew`` None (a symmetric
+    matrix), or (kd + 1, m): the skew-symmetric part ``S`` stored as ``band`` is,
+    ``skew[i - j, j] = S[i, j]`` below the diagonal (``S[j, i] = -S[i, j]``).
     """
 
     band: np.ndarray
     order: np.ndarray | None = None
+    skew: np.ndarray | None = None
 
     @property
     def size(self) -> int:
@@ -48,6 +52,9 @@ class BandedTangent:
             idx = np.arange(m - d)
             dense[idx + d, idx] = self.band[d, :m - d]
             dense[idx, idx + d] = self.band[d, :m - d]
+            if self.skew is not None:
+                dense[idx + d, idx] += self.skew[d, :m - d]
+                dense[idx, idx + d] -= self.skew[d, :m - d]
         if self.order is None:
             return dense
         out = np.empty_like(dense)
@@ -166,3 +173,24 @@ def add_terms(dofs, g_e, h_e, position, gradient, band):
                 if pa - pb > kd:
                     raise ValueError("element coupling outside the tangent's band")
                 band[pa - pb, pb] += h_e[e, a, b]
+
+
+@njit(cache=True, error_model="numpy")
+def add_skew(dofs, s_e, position, skew):
+    """Scatter skew-symmetric element matrices ``s_e`` (n_e, k, k) into the lower band
+    ``skew`` (kd + 1, m) of :class:`BandedTangent` (``skew[pa - pb, pb] += S[a, b]`` for
+    ``pa > pb``; the upper triangle is its negative)."""
+    n_e, k = dofs.shape
+    kd = skew.shape[0] - 1
+    for e in range(n_e):
+        for a in range(k):
+            pa = position[dofs[e, a]]
+            if pa < 0:
+                continue
+            for b in range(k):
+                pb = position[dofs[e, b]]
+                if pb < 0 or pb >= pa:
+                    continue
+                if pa - pb > kd:
+                    raise ValueError("element coupling outside the tangent's band")
+                skew[pa - pb, pb] += s_e[e, a, b]

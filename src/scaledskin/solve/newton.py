@@ -132,8 +132,13 @@ def _direction(tangent, rhs: np.ndarray, scale: np.ndarray, descend: bool):
     With ``descend`` and a tangent that is not positive definite (an iterate deep in a
     stiff contact, or past a bifurcation), the tangent is shifted, in scaled variables,
     just enough to be positive definite (:func:`shifted_step`): the step still lowers the
-    energy.
+    energy. A tangent with a skew part (friction's, which derives from no energy) is solved
+    whole by LU, and the step judged by the residual; whether its symmetric part is
+    definite is the state's stability (:mod:`scaledskin.model.friction`).
     """
+    if getattr(tangent, "skew", None) is not None:
+        definite = linalg.cholesky(tangent) is not None
+        return linalg.solve_indefinite(tangent, rhs), False, definite
     factor = linalg.cholesky(tangent)
     if factor is not None:
         return factor.solve(rhs), True, True

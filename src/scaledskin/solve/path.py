@@ -148,6 +148,14 @@ def _flipped(problem, q_before: np.ndarray, result, settings) -> bool:
     return float(q_before @ bias) >= 0.0 > float(result.q @ bias)
 
 
+def _accept(problem: Problem, points: list, point: PathPoint) -> None:
+    """Record a converged state of the path, and tell the problem (a path-dependent one,
+    friction's, commits its history there: :attr:`.problem.Problem.commit`)."""
+    points.append(point)
+    if problem.commit is not None:
+        problem.commit(point.q, point.evaluation)
+
+
 def _contact_count(evaluation) -> int:
     count = getattr(evaluation, "n_contacts", None)
     return len(evaluation.contacts) if count is None else count
@@ -191,9 +199,9 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
         if not first.converged:
             status = Status.DIVERGED if first.finite else Status.NONFINITE
             return end(status, f"no equilibrium at the start {problem.where(targets[0])}")
-        points.append(PathPoint(float(targets[0]), first.q, first.evaluation,
-                                first.iterations, _is_stable(first),
-                                _contact_count(first.evaluation)))
+        _accept(problem, points, PathPoint(float(targets[0]), first.q, first.evaluation,
+                                           first.iterations, _is_stable(first),
+                                           _contact_count(first.evaluation)))
         return _follow(problem, targets, settings, progress, stop, points, state, budget, end)
     except KeyboardInterrupt:
         return end(Status.INTERRUPTED, f"interrupted after {len(points)} states")
@@ -300,8 +308,8 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                 state["lost_at"] = float(t)
             if bifurcated:
                 contacts = _contact_count(result.evaluation)
-            points.append(PathPoint(t, result.q, result.evaluation, result.iterations, stable,
-                                    contacts))
+            _accept(problem, points, PathPoint(t, result.q, result.evaluation,
+                                               result.iterations, stable, contacts))
             # an extrapolation across a switch overshoots: start the history anew
             history = [points[-1]] if bifurcated else history[-2:] + [points[-1]]
             verdict = stop(points[-1]) if stop is not None else None
@@ -513,7 +521,7 @@ def _continue_by_arc(problem, settings, points, t_fail, sign, targets, state, bu
         if (result.t - prev.t) * travel < 0.0:  # t turned back: the last state is a fold
             state["folds"].append(_locate_fold(problem, points, point))
             travel = -travel
-        points.append(point)
+        _accept(problem, points, point)
         verdict = stop(point) if stop is not None else None
         if verdict:
             return verdict, f"{verdict} at {problem.where(point.t)}"
@@ -601,8 +609,8 @@ def _snap(problem, settings, points, first, state, budget, stop, sign, t_fail, k
     stable = _is_stable(result)
     if not stable:
         result, stable = _leave_unstable(problem, result, settings)
-    points.append(PathPoint(t, result.q, result.evaluation, result.iterations, stable,
-                            _contact_count(result.evaluation)))
+    _accept(problem, points, PathPoint(t, result.q, result.evaluation, result.iterations,
+                                       stable, _contact_count(result.evaluation)))
     state["snaps"].append(len(points) - 1)
     verdict = stop(points[-1]) if stop is not None else None
     if verdict:

@@ -49,6 +49,10 @@ class Problem:
     describe : callable, optional
         ``describe(t) -> str``, the path parameter in the quantity the user reads
         (``"delta_T* = +0.1234"``, ``"delta_L = 2.05 mm"``), for messages (:meth:`where`).
+    commit : callable, optional
+        ``commit(q, evaluation)``, called with each state the path follower accepts, in
+        order: a path-dependent objective (friction, :mod:`scaledskin.model.friction`)
+        steps its history there, and every later evaluation starts from it.
     """
 
     evaluate: Callable
@@ -61,6 +65,7 @@ class Problem:
     parameter_scale: float = 1.0
     compiled: object | None = None
     describe: Callable[[float], str] | None = None
+    commit: Callable | None = None
 
     def where(self, t: float) -> str:
         """The path parameter ``t`` as messages say it (:attr:`describe`, else ``t = ...``)."""

@@ -39,6 +39,7 @@ from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
 from ..model.energy import energy, evaluate
+from ..model.friction import FrictionPath
 from ..model.tangent import LayoutCache
 from ..solve.interrupt import time_budget
 from ..solve.newton import SolverSettings
@@ -47,11 +48,11 @@ from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import check_max_seconds, number_argument, steps_argument
 from .compression import compiled_newton, data_frame, follow_to
-from .observables import scale_contacts
+from .observables import scale_contacts, work_done
 from .size import check_size
 
 __all__ = ["LOCK_STIFFENING", "BendingResult", "bend", "bending_model", "bending_problem",
-           "check_arguments", "scale_rotations"]
+           "check_arguments", "friction_path", "scale_rotations"]
 
 #: the rise of the tangent bending stiffness, over the free skin's, that marks a lock
 LOCK_STIFFENING = 10.0
@@ -76,9 +77,18 @@ def _clamps(model: Model):
     return left, right
 
 
-def bending_problem(model: Model) -> Problem:
+def friction_path(model: Model) -> FrictionPath | None:
+    """A fresh friction history for a path of ``model`` from its reference state, or None
+    for a frictionless model (:mod:`scaledskin.model.friction`)."""
+    if model.contact is None or model.contact.friction is None:
+        return None
+    return FrictionPath.start(model.q_ref)
+
+
+def bending_problem(model: Model, friction: FrictionPath | None = None) -> Problem:
     """The (freed, :func:`bending_model`) model under opposite clamp turns ``-+ t L_m / 2``
-    (``t`` the mean curvature ``kappa``, 1 / length)."""
+    (``t`` the mean curvature ``kappa``, 1 / length); ``friction`` the path's friction
+    history (:func:`friction_path`), committed state by state."""
     left, right = _clamps(model)
     length = model.design.membrane.length
     fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
@@ -93,8 +103,15 @@ def bending_problem(model: Model) -> Problem:
         return q
 
     units = model.design.units
+    if friction is not None:
+        def evaluate_here(q, with_hessian=True):
+            return evaluate(model, q, with_hessian, friction.history)
+    else:
+        def evaluate_here(q, with_hessian=True):
+            return evaluate(model, q, with_hessian)
     return Problem(
-        evaluate=lambda q, with_hessian=True: evaluate(model, q, with_hessian),
+        evaluate=evaluate_here,
+        commit=None if friction is None else friction.commit,
         energy=lambda q: energy(model, q),
         prescribe=prescribe, free=model.free_dofs, scale=model.dof_scale,
         energy_scale=model.energy_scale, bias=lambda q: imperfection,
@@ -160,6 +177,9 @@ class BendingResult:
     states: tuple = field(repr=False)
     contacts: tuple = field(repr=False)
     membrane_strain: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    work: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    dissipated: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    cycle: bool = False
     status: Status = Status.CONVERGED
     message: str = ""
     cuts: int = 0
@@ -253,6 +273,20 @@ class BendingResult:
         k = self.tangent_stiffness
         return float(k[0]) if len(k) else None
 
+    @property
+    def energy_balance(self) -> np.ndarray:
+        """``W - (U - U_0) - D`` at each state (force length): the work done on the skin
+        less the energy it stores and the energy friction dissipated; zero but for the
+        trapezoid rule's error in ``W`` and ``D``."""
+        if not len(self.energy):
+            return np.zeros(0)
+        return self.work - (self.energy - self.energy[0]) - self.dissipated
+
+    @property
+    def dissipated_per_cycle(self) -> float | None:
+        """The energy dissipated over the load cycle (force length; None: no cycle)."""
+        return float(self.dissipated[-1]) if self.cycle and len(self.dissipated) else None
+
     def columns(self) -> dict[str, np.ndarray]:
         """One array per quantity, one entry per converged state (``bending.csv``)."""
         return {
@@ -261,6 +295,7 @@ class BendingResult:
             "U": self.energy, "U_membrane": self.membrane_energy,
             "U_contact": self.contact_energy, "delta_L": self.end_shortening,
             "n_contacts": self.n_contacts, "membrane_strain": self.membrane_strain,
+            "W": self.work, "D": self.dissipated, "balance": self.energy_balance,
             "stable": self.stable, "iterations": self.iterations,
         }
 
@@ -279,7 +314,8 @@ class BendingResult:
         return data_frame(self.columns())
 
 
-def _result(design, model, path: PathResult, to, steps, settings, crossed) -> BendingResult:
+def _result(design, model, path: PathResult, to, steps, settings, crossed,
+            friction: FrictionPath | None = None, cycle: bool = False) -> BendingResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     states = np.array([p.q for p in pts]) if pts else np.zeros((0, model.n_dof))
@@ -304,13 +340,17 @@ def _result(design, model, path: PathResult, to, steps, settings, crossed) -> Be
         scale_rotation=turn, relative_rotation=relative,
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
         membrane_strain=np.array([model.beams.max_strain(p.q) for p in pts]),
+        work=work_done(model, states, gradients),
+        dissipated=(np.array(friction.log[:len(pts)]) if friction is not None
+                    else np.zeros(len(pts))),
+        cycle=bool(cycle),
         status=path.status, message=path.message, cuts=path.cuts, jam=jam,
         requested_to=float(to), requested_steps=int(steps), settings=settings)
 
 
 def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings | None = None,
          progress=None, max_seconds: float | None = None,
-         allow_large: bool = False) -> BendingResult:
+         allow_large: bool = False, cycle: bool = False) -> BendingResult:
     """Bend a design by opposite clamp turns from ``kappa = 0`` to ``to`` in ``steps``
     equal steps (the axial force free; module docstring).
 
@@ -330,6 +370,10 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
         kept.
     allow_large : bool
         Run a study estimated beyond the size limits instead of raising.
+    cycle : bool
+        Load to ``to`` and unload back to ``kappa = 0`` in as many steps: a hysteresis loop
+        where the scales rub (``friction``), and the energy it dissipates
+        (:attr:`BendingResult.dissipated_per_cycle`).
 
     Returns
     -------
@@ -339,11 +383,12 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
     settings = settings or SolverSettings()
     with np.errstate(under="ignore"), time_budget(max_seconds):
         model = bending_model(build_model(design))
-        problem = bending_problem(model)
+        friction = friction_path(model)
+        problem = bending_problem(model, friction)
         length = design.membrane.length
         path, crossed = follow_to(model, problem, to, steps, settings, progress,
-                                  lambda p: f"kappa L_m = {p.t * length:.4g}")
-    result = _result(design, model, path, to, steps, settings, crossed)
+                                  lambda p: f"kappa L_m = {p.t * length:.4g}", cycle)
+    result = _result(design, model, path, to, steps, settings, crossed, friction, cycle)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

@@ -37,7 +37,8 @@ from .observables import (
 from .size import check_size
 
 __all__ = ["CONTROLS", "CompressionResult", "check_arguments", "compress", "critical_force",
-           "compiled_newton", "data_frame", "follow_to", "force_problem", "jam_check"]
+           "compiled_newton", "data_frame", "follow_to", "force_problem", "jam_check",
+           "path_targets"]
 
 #: how a compression is driven: the end shortening (``to`` a length) or a dead compressive
 #: load on the driven clamp (``to`` a force)
@@ -395,10 +396,19 @@ def _folds(model, path: PathResult, control: str = "displacement") -> tuple[dict
     return tuple(out)
 
 
+def path_targets(to: float, steps: int, cycle: bool = False) -> np.ndarray:
+    """The path parameter's requested values: ``steps`` equal steps from 0 to ``to``, and
+    with ``cycle`` as many back to 0 (a loading cycle: ``2 steps + 1`` values)."""
+    out = np.linspace(0.0, to, int(steps) + 1)
+    return np.concatenate([out, out[-2::-1]]) if cycle else out
+
+
 def follow_to(model: Model, problem: Problem, to: float, steps: int,
-              settings: SolverSettings, progress, where) -> tuple[PathResult, list]:
-    """Follow ``problem`` from the reference state to ``t = to`` in ``steps`` equal steps,
-    jammed at the first state beyond a limit of the design (:func:`jam_check`).
+              settings: SolverSettings, progress, where,
+              cycle: bool = False) -> tuple[PathResult, list]:
+    """Follow ``problem`` from the reference state to ``t = to`` in ``steps`` equal steps
+    (and back, with ``cycle``), jammed at the first state beyond a limit of the design
+    (:func:`jam_check`).
 
     Parameters
     ----------
@@ -406,14 +416,20 @@ def follow_to(model: Model, problem: Problem, to: float, steps: int,
     to, steps, settings, progress : as the studies take them (``progress(done, total)``)
     where : callable, a jammed path's last point to how the message names it (e.g.
         ``"delta_L* = 0.041"``)
+    cycle : bool, load to ``to`` and unload to 0 (:func:`path_targets`)
 
     Returns
     -------
     path : PathResult, a jammed one's message saying where it locked and why
     crossed : list, the limit crossed, ``[(name, value)]``, empty for a turning point
     """
-    targets = np.linspace(0.0, to, int(steps) + 1)
-    tick = (lambda k: progress(k, int(steps))) if progress is not None else None
+    if problem.commit is not None:
+        # a path-dependent problem (friction) commits its history at each accepted state:
+        # steps in the parameter only, no arc-length trials on copies of the path
+        settings = replace(settings, continuation=False)
+    targets = path_targets(to, steps, cycle)
+    total = len(targets) - 1
+    tick = (lambda k: progress(k, total)) if progress is not None else None
     crossed: list = []
     path = follow_path(problem, model.q_ref, targets, settings, tick,
                        stop=jam_check(model, crossed))

@@ -11,7 +11,8 @@ from ..model.assembly import Model
 from ..model.energy import element_coordinates
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
-           "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values"]
+           "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values",
+           "work_done"]
 
 #: an element whose chord is below this fraction of its length is crushed: the model's
 #: validity guard, which no setting switches off (the discrete membrane has left any
@@ -161,3 +162,16 @@ def hinge_curvatures(model: Model, q: np.ndarray) -> dict[str, np.ndarray]:
     gaps = np.array([0.5 * (a.s_range[1] + b.s_range[0]) for a, b in zip(bodies, bodies[1:],
                                                                           strict=False)])
     return {"x": gaps, "kappa_smeared": np.diff(rotations) / np.diff(centres)}
+
+
+def work_done(model: Model, states: np.ndarray, gradients: np.ndarray) -> np.ndarray:
+    """The work done on the skin from the first state to each (force length, (k,)): the
+    reactions at the prescribed DOFs (the gradient there) times their moves, summed step
+    by step by the trapezoid rule. With the stored energy ``U`` and the dissipated ``D``,
+    ``W = U - U_0 + D`` is the energy balance (second order in the step)."""
+    if not len(states):
+        return np.zeros(0)
+    fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
+    moves = np.diff(states[:, fixed], axis=0)
+    forces = 0.5 * (gradients[1:, fixed] + gradients[:-1, fixed])
+    return np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", forces, moves))])

@@ -1,0 +1,299 @@
+"""Coulomb friction at the contact points: stick and slip by a return mapping.
+
+The paper's scales are frictionless. A scale group's ``friction`` (Coulomb's coefficient
+``mu``, :class:`scaledskin.design.ScaleGroup`) adds, at every penetrating vertex of the
+contact (:mod:`.contact`), a tangential force along the penetrated edge.
+
+Combination rule
+    Two polygons touch with the smaller of their coefficients (the rule of the discrete
+    element codes, Yade's ``FrictPhys`` among them: a frictionless face makes every contact
+    of it frictionless). A clamp's jaw takes the coefficient of the end scale it faces.
+
+Slip and its history
+    A contact is one penetrating vertex ``v`` of body A on one edge of body B, its key
+    ``(A, B, polygon of A, polygon of B, vertex, edge)``. Its *anchor* is a point ``c`` of
+    B, fixed in B's frame: where the vertex sticks. The tangential gap is
+    ``g = (x_v - x_c) . t``, ``t`` the edge's unit tangent (turning with B). A contact
+    without history (it began in this step) is anchored where its vertex stood, in B's
+    frame, at the last converged state, so ``g`` is the relative slip since then.
+
+Law and return mapping (per step, from the last converged state)
+    The stick spring ``k_t`` (:data:`STICK_STIFFNESS` times the contact law's first-touch
+    normal stiffness ``k0 = (2 - C2) C1 w E_ct r**(C2 - 1)``, :mod:`.contact`) carries
+    ``F_t = k_t g`` while ``k_t |g| <= mu F_n``, ``F_n`` the contact's normal force:
+    *stick*, whose energy ``k_t g**2 / 2`` is stored. Beyond, *slip*: ``F_t = mu F_n
+    sign(g)``, the anchor follows the vertex to ``g_e = sign(g) mu F_n / k_t`` (the trial
+    state returned to the Coulomb cone), and the slip ``|g - g_e|`` dissipates
+    ``mu F_n |g - g_e|``. The stick spring is a regularisation: the elastic slip
+    ``mu F_n / k_t`` is of the order of the normal penetration (about 5e-7 mm per newton
+    with the paper's scales), and results converge as ``k_t`` grows (tested).
+
+Consistent tangent
+    Stick: ``k_t (grad g grad g^T + g hess g)``, symmetric. Slip: ``mu sign(g) (grad g
+    grad F_n^T + F_n hess g)``, unsymmetric (``grad F_n = k_n grad delta``, ``k_n`` the
+    normal law's stiffness and ``delta`` the depth along the edge's inward normal; where the
+    penetrated edge does not face the vertex, :mod:`.contact`'s blend, the facing depth's
+    gradient stands for the blended one). The solver takes it whole
+    (:func:`scaledskin.solve.linalg.solve_indefinite`); its symmetric part goes into the band
+    that the stability tests read, its skew part beside it.
+
+Stability of a frictional state
+    Friction is not conservative: there is no potential whose minimum is the state. A state
+    is called stable when the symmetric part of its consistent tangent, with each contact
+    in the regime (stick or slip) it is in, is positive definite: every small move from it
+    that keeps the regimes takes positive second-order work (Hill's criterion). Sticking
+    contacts count with their stick springs, so a jammed frictional skin is stable.
+
+Energy
+    The stored energy adds the stick springs' ``k_t g_e**2 / 2``; the dissipated energy is
+    accumulated over the path (:class:`FrictionPath`), each step's slip weighted by the mean
+    of the Coulomb limit ``mu F_n`` at its two ends (the trapezoid rule, as the work done on
+    the skin is summed; exact where the normal force holds).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from .contact_kernel import ContactSet, ContactTable, _law
+
+__all__ = ["STICK_STIFFNESS", "FrictionHistory", "FrictionPath", "FrictionSet",
+           "FrictionTerms", "offset_along"]
+
+#: the stick spring ``k_t`` in units of the contact law's first-touch normal stiffness
+STICK_STIFFNESS = 1.0
+
+
+def _perp(v: np.ndarray) -> np.ndarray:
+    """``J v``, ``v`` turned by +90 degrees (..., 2)."""
+    return np.stack([-v[..., 1], v[..., 0]], axis=-1)
+
+
+def _rotate(angle: np.ndarray, v: np.ndarray) -> np.ndarray:
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    return np.concatenate([c * v[..., :1] - s * v[..., 1:], s * v[..., :1] + c * v[..., 1:]],
+                          axis=-1)
+
+
+def offset_along(q6: np.ndarray, v0: np.ndarray, c0: np.ndarray, u0: np.ndarray):
+    """``h = (x_v - x_c) . u``, the offset of a point of body A from a point of body B
+    along a direction fixed in B, with its gradient and Hessian on the six DOFs
+    ``(X_A, Y_A, Th_A, X_B, Y_B, Th_B)``.
+
+    Parameters
+    ----------
+    q6 : (m, 6) the two bodies' DOFs (length, rad)
+    v0 : (m, 2) the point of A in A's frame (length); c0 : (m, 2) the point of B in B's
+        frame (length); u0 : (m, 2) the unit direction in B's frame
+
+    Returns
+    -------
+    h (m,), gradient (m, 6), hessian (m, 6, 6)
+    """
+    a = _rotate(q6[:, 2], v0)
+    c = _rotate(q6[:, 5], c0)
+    u = _rotate(q6[:, 5], u0)
+    d = q6[:, 0:2] + a - q6[:, 3:5] - c
+    ju = _perp(u)
+    h = np.einsum("ij,ij->i", d, u)
+    m = len(h)
+    grad = np.empty((m, 6))
+    grad[:, 0:2] = u
+    grad[:, 2] = np.einsum("ij,ij->i", _perp(a), u)
+    grad[:, 3:5] = -u
+    grad[:, 5] = -np.einsum("ij,ij->i", _perp(c), u) + np.einsum("ij,ij->i", d, ju)
+    hess = np.zeros((m, 6, 6))
+    au = np.einsum("ij,ij->i", a, u)
+    hess[:, 0:2, 5] = hess[:, 5, 0:2] = ju
+    hess[:, 3:5, 5] = hess[:, 5, 3:5] = -ju
+    hess[:, 2, 2] = -au
+    hess[:, 2, 5] = hess[:, 5, 2] = au
+    hess[:, 5, 5] = -np.einsum("ij,ij->i", c + d, u)
+    return h, grad, hess
+
+
+class FrictionHistory(NamedTuple):
+    """What friction remembers of the last converged state: ``q`` (n_dof,), ``anchors``
+    ``{key: (anchor (2,) in B's frame, the Coulomb limit mu F_n there)}`` of its
+    contacts, and the energy ``dissipated`` so far (force length)."""
+
+    q: np.ndarray
+    anchors: dict
+    dissipated: float = 0.0
+
+
+class FrictionTerms(NamedTuple):
+    """Friction at one trial state: per frictional contact (``k`` rows) the DOFs (k, 6)
+    ``(A, B)``, the internal force (k, 6) and the consistent tangent (k, 6, 6), not
+    symmetric; the stored stick energy (force length); and the state it would leave if
+    accepted: the returned anchors, ``slipping`` (k,) bool, the signed tangential force
+    ``force`` (k,), the normal force ``normal`` (k,), the Coulomb limit ``limit`` (k,)
+    and the step's ``dissipated`` energy."""
+
+    dofs: np.ndarray
+    gradient: np.ndarray
+    tangent: np.ndarray
+    energy: float
+    keys: tuple
+    anchors: np.ndarray
+    slipping: np.ndarray
+    force: np.ndarray
+    normal: np.ndarray
+    limit: np.ndarray
+    dissipated: float
+
+    def history(self, q: np.ndarray, before: FrictionHistory) -> FrictionHistory:
+        """The history this state leaves when it is accepted."""
+        anchors = {key: (self.anchors[i], self.limit[i]) for i, key in enumerate(self.keys)}
+        return FrictionHistory(np.array(q, dtype=float), anchors,
+                               before.dissipated + self.dissipated)
+
+
+def _empty_terms() -> FrictionTerms:
+    return FrictionTerms(np.zeros((0, 6), dtype=np.int64), np.zeros((0, 6)),
+                         np.zeros((0, 6, 6)), 0.0, (), np.zeros((0, 2)),
+                         np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0), np.zeros(0),
+                         0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionSet:
+    """Coulomb friction on a model's contact: the packed bodies (``packed``), each
+    polygon's coefficient ``poly_mu`` (n_p,) and the stick spring's ratio."""
+
+    packed: ContactSet
+    poly_mu: np.ndarray
+    stick_ratio: float = STICK_STIFFNESS
+
+    @classmethod
+    def from_model(cls, model, packed: ContactSet,
+                   stick_ratio: float = STICK_STIFFNESS) -> FrictionSet | None:
+        """The model's friction, or None where every coefficient is 0 (the paper's model,
+        which then runs exactly as without this module)."""
+        mu = [m for b in model.contact_bodies
+              for m in (b.frictions or (0.0,) * len(b.polygons))]
+        poly_mu = np.array(mu, dtype=float)
+        if len(poly_mu) != len(packed.poly_ref):
+            raise ValueError("one friction coefficient per polygon is needed")
+        if not (poly_mu > 0.0).any():
+            return None
+        if not stick_ratio > 0.0:
+            raise ValueError(f"the stick spring's ratio must be > 0 (got {stick_ratio})")
+        return cls(packed, poly_mu, float(stick_ratio))
+
+    def _contacts(self, table: ContactTable):
+        """Per record: bodies A (the vertex's) and B (the edge's), their global polygons,
+        the pair's coefficient and modulus; only the records with friction."""
+        p = self.packed
+        ints = table.ints
+        into_b = ints[:, 5].astype(bool)
+        body_a = np.where(into_b, ints[:, 1], ints[:, 2])
+        body_b = np.where(into_b, ints[:, 2], ints[:, 1])
+        local_a = np.where(into_b, ints[:, 3], ints[:, 4])
+        local_b = np.where(into_b, ints[:, 4], ints[:, 3])
+        poly_a = p.body_first_poly[body_a] + local_a
+        poly_b = p.body_first_poly[body_b] + local_b
+        mu = np.minimum(self.poly_mu[poly_a], self.poly_mu[poly_b])
+        use = mu > 0.0
+        return (body_a[use], body_b[use], poly_a[use], poly_b[use], ints[use, 6],
+                ints[use, 7], mu[use], table.floats[use], use)
+
+    def terms(self, q: np.ndarray, table: ContactTable | None,
+              history: FrictionHistory, with_hessian: bool = True) -> FrictionTerms:
+        """Friction of the contacts in ``table`` at the trial state ``q``, stepped from
+        ``history`` by the return mapping of the module docstring."""
+        if table is None or table.n_records == 0:
+            return _empty_terms()
+        p = self.packed
+        body_a, body_b, poly_a, poly_b, vertex, edge, mu, floats, _ = self._contacts(table)
+        if len(mu) == 0:
+            return _empty_terms()
+        dofs = np.concatenate([p.body_dofs[body_a], p.body_dofs[body_b]], axis=1)
+        nv = p.poly_nv[poly_b]
+        v0 = p.poly_ref[poly_a, vertex]
+        e0 = p.poly_ref[poly_b, edge]
+        e1 = p.poly_ref[poly_b, (edge + 1) % nv]
+        t0 = (e1 - e0) / np.linalg.norm(e1 - e0, axis=1)[:, None]
+        n0 = _perp(t0)  # inward: the polygons are counter-clockwise
+        keys = tuple(zip(body_a.tolist(), body_b.tolist(), poly_a.tolist(), poly_b.tolist(),
+                         vertex.tolist(), edge.tolist(), strict=True))
+        anchors = np.empty((len(keys), 2))
+        before = np.full(len(keys), np.nan)  # the Coulomb limit at the last state
+        q_then = history.q
+        fresh = []
+        for i, key in enumerate(keys):
+            found = history.anchors.get(key)
+            if found is None:
+                fresh.append(i)
+            else:
+                anchors[i], before[i] = found
+        if fresh:  # where the vertex stood at the last state, in B's frame then
+            f = np.array(fresh)
+            qa, qb = q_then[dofs[f, :3]], q_then[dofs[f, 3:]]
+            x_v = qa[:, :2] + _rotate(qa[:, 2], v0[f])
+            anchors[f] = _rotate(-qb[:, 2], x_v - qb[:, :2])
+        q6 = np.asarray(q, dtype=float)[dofs]
+        g, dg, hg = offset_along(q6, v0, anchors, t0)
+        normal = floats[:, 1]
+        modulus_a = p.body_modulus[body_a]
+        modulus_b = p.body_modulus[body_b]
+        modulus = 2.0 / (1.0 / modulus_a + 1.0 / modulus_b)
+        c1, c2, reg = p.c1, p.c2, p.regularization
+        k_t = self.stick_ratio * (2.0 - c2) * c1 * p.width * modulus * reg ** (c2 - 1.0)
+        limit = mu * normal
+        slipping = k_t * np.abs(g) > limit
+        sign = np.sign(g)
+        force = np.where(slipping, sign * limit, k_t * g)
+        elastic = force / k_t
+        slip = np.where(slipping, g - elastic, 0.0)
+        gradient = force[:, None] * dg
+        tangent = np.zeros((len(g), 6, 6))
+        if with_hessian:
+            stick = ~slipping
+            tangent[stick] = k_t[stick, None, None] * (
+                dg[stick, :, None] * dg[stick, None, :] + g[stick, None, None] * hg[stick])
+            if slipping.any():
+                s = slipping
+                lengths = p.poly_length[poly_b[s]]
+                k_n = np.array([_law(d, L, p.width, m, c1, c2, reg)[2]
+                                for d, L, m in zip(floats[s, 0], lengths, modulus[s],
+                                                   strict=True)])
+                _, d_delta, _ = offset_along(q6[s], v0[s], e0[s], n0[s])
+                d_normal = k_n[:, None] * d_delta
+                tangent[s] = (mu[s] * sign[s])[:, None, None] * (
+                    dg[s, :, None] * d_normal[:, None, :]
+                    + normal[s, None, None] * hg[s])
+        returned = anchors + slip[:, None] * t0
+        # the slip weighted by the mean Coulomb limit of the step's two ends (a contact
+        # that began in the step: the end's)
+        before = np.where(np.isnan(before), limit, before)
+        dissipated = float(np.sum(0.5 * (limit + before) * np.abs(slip)))
+        return FrictionTerms(dofs, gradient, tangent, float(np.sum(0.5 * k_t * elastic**2)),
+                             keys, returned, slipping, force, normal, limit, dissipated)
+
+
+@dataclass(eq=False)
+class FrictionPath:
+    """The friction history of one path, committed state by state: the path follower
+    calls :meth:`commit` with each state it accepts (:attr:`.solve.problem.Problem.commit`),
+    and every trial evaluates from :attr:`history`. ``log`` keeps each accepted state's
+    dissipated energy so far, in order."""
+
+    history: FrictionHistory
+    log: list = field(default_factory=list)
+
+    @classmethod
+    def start(cls, q0: np.ndarray) -> FrictionPath:
+        return cls(FrictionHistory(np.array(q0, dtype=float), {}, 0.0))
+
+    def commit(self, q: np.ndarray, evaluation) -> None:
+        terms = getattr(evaluation, "friction", None)
+        if terms is None:
+            self.history = FrictionHistory(np.array(q, dtype=float), {},
+                                           self.history.dissipated)
+        else:
+            self.history = terms.history(q, self.history)
+        self.log.append(self.history.dissipated)

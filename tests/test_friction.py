@@ -1,0 +1,168 @@
+"""Coulomb friction at the contact points (scaledskin.model.friction): the geometry's
+derivatives, the consistent tangent against finite differences in stick and in slip, and
+a vertex pressed into a block and slid along it (the force reaches mu N and holds there;
+unloading sticks), through the real contact kernel."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import scaledskin
+from scaledskin.model.assembly import build_model
+from scaledskin.model.contact_kernel import ContactSet
+from scaledskin.model.friction import (FrictionHistory, FrictionPath, FrictionSet,
+                                       offset_along)
+
+E_CT, WIDTH, C1, C2, REG = 3000.0, 10.0, 1.1, 0.23, 1e-2
+#: the stick spring: the law's first-touch stiffness (the module's rule, restated)
+K_T = (2.0 - C2) * C1 * WIDTH * E_CT * REG ** (C2 - 1.0)
+
+
+def _block_and_tip(mu: float, stick_ratio: float = 1.0) -> FrictionSet:
+    """Body 0, a triangle whose lowest vertex (its reference point) is a tip; body 1, a
+    unit square from (0, 0) to (1, 1). DOFs: (X, Y, Th) of the triangle, then the
+    square's."""
+    tip = np.array([[0.0, 0.0], [0.5, 0.5], [-0.5, 0.5], [0.0, 0.0]])
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    packed = ContactSet(
+        body_dofs=np.array([[0, 1, 2], [3, 4, 5]], dtype=np.int64),
+        poly_ref=np.stack([tip, square]), poly_nv=np.array([3, 4], dtype=np.int64),
+        poly_body=np.array([0, 1], dtype=np.int64), poly_length=np.array([1.0, 1.0]),
+        body_first_poly=np.array([0, 1, 2], dtype=np.int64),
+        body_modulus=np.array([E_CT, E_CT]), width=WIDTH, c1=C1, c2=C2, regularization=REG)
+    return FrictionSet(packed, np.array([mu, mu]), stick_ratio)
+
+
+def _state(x: float, depth: float, turn: float = 0.0, block=(0.0, 0.0, 0.0)) -> np.ndarray:
+    return np.array([x, 1.0 - depth, turn, *block])
+
+
+def _terms(fs: FrictionSet, q: np.ndarray, history: FrictionHistory):
+    _, _, _, _, table = fs.packed.energy_gradient_hessian(q)
+    return fs.terms(q, table, history), table
+
+
+def _internal(fs, q, history) -> np.ndarray:
+    """Friction's internal force on the six DOFs at ``q`` (one contact here)."""
+    terms, _ = _terms(fs, q, history)
+    out = np.zeros(6)
+    for dofs, g in zip(terms.dofs, terms.gradient, strict=True):
+        out[dofs] += g
+    return out
+
+
+def test_offset_derivatives_match_finite_differences():
+    rng = np.random.default_rng(1)
+    q6, v0, c0 = rng.standard_normal((4, 6)), rng.standard_normal((4, 2)), rng.standard_normal((4, 2))
+    u0 = rng.standard_normal((4, 2))
+    u0 /= np.linalg.norm(u0, axis=1)[:, None]
+    h, grad, hess = offset_along(q6, v0, c0, u0)
+    step = 1e-6
+    for j in range(6):
+        dq = np.zeros((4, 6))
+        dq[:, j] = step
+        hp, gp, _ = offset_along(q6 + dq, v0, c0, u0)
+        hm, gm, _ = offset_along(q6 - dq, v0, c0, u0)
+        np.testing.assert_allclose((hp - hm) / (2 * step), grad[:, j], atol=1e-8)
+        np.testing.assert_allclose((gp - gm) / (2 * step), hess[:, :, j], atol=1e-8)
+
+
+@pytest.mark.parametrize("slide", [2e-10, 2e-3], ids=["stick", "slip"])
+def test_consistent_tangent_matches_finite_differences(slide):
+    """From a history where the tip stuck at x = 0.5, the trial state slid by ``slide``:
+    within the stick range (mu N / k_t ~ 3e-4 here) or past it. The tangent, unsymmetric
+    in slip (the normal force's gradient), is the derivative of the internal force with
+    the history held, every DOF of both bodies moved."""
+    fs = _block_and_tip(mu=0.3)
+    depth = 2e-3  # in the law's power-law range: the normal force is smooth here
+    history = FrictionHistory(_state(0.5, depth), {})
+    # both bodies moved and turned a little besides, so that every DOF enters
+    q = _state(0.5 + slide, depth, turn=0.1 * slide,
+               block=(0.1 * slide, -0.05 * slide, 0.1 * slide))
+    terms, _ = _terms(fs, q, history)
+    assert len(terms.dofs) == 1
+    assert bool(terms.slipping[0]) == (slide > 1e-3)
+    tangent = np.zeros((6, 6))
+    tangent[np.ix_(terms.dofs[0], terms.dofs[0])] = terms.tangent[0]
+    step = 1e-9
+    for j in range(6):
+        dq = np.zeros(6)
+        dq[j] = step
+        fd = (_internal(fs, q + dq, history) - _internal(fs, q - dq, history)) / (2 * step)
+        np.testing.assert_allclose(fd, tangent[:, j], rtol=1e-4,
+                                   atol=1e-6 * np.abs(tangent).max())
+    if slide > 1e-3:
+        assert np.abs(tangent - tangent.T).max() > 1e-3 * np.abs(tangent).max()
+
+
+def test_slide_reaches_mu_n_holds_and_unloading_sticks():
+    """The tip pressed into the block at a fixed depth (a fixed normal force N) and moved
+    along its top face: the tangential reaction rises with the stick spring, reaches mu N
+    and holds there while the tip slides; moved back, it first falls with the same stick
+    spring (unloading sticks), then slides at -mu N. The dissipated energy is mu N times
+    the slip."""
+    mu, depth = 0.25, 1e-6  # N ~ 2 N: a stick range mu N / k_t of 2.5e-7
+    fs = _block_and_tip(mu)
+    path = FrictionPath.start(_state(0.5, depth))
+    moves = np.concatenate([np.linspace(0.0, 1e-6, 11), np.linspace(1e-6, -1e-6, 21)[1:]])
+    forces, normals, slipping = [], [], []
+    for x in moves:
+        q = _state(0.5 + x, depth)
+        terms, table = _terms(fs, q, path.history)
+        forces.append(-terms.gradient[0, 0])  # on the tip along +x: minus the internal force
+        normals.append(table.force[0])
+        slipping.append(bool(terms.slipping[0]))
+        path.commit(q, type("E", (), {"friction": terms})())
+    forces, n = np.array(forces), normals[0]
+    np.testing.assert_allclose(normals, n, rtol=1e-12)  # the depth holds N
+    limit = mu * n
+    # loading: the stick spring, then mu N against the motion
+    assert forces[1] == pytest.approx(-K_T * 1e-7, rel=1e-9)
+    assert slipping[10] and forces[10] == pytest.approx(-limit, rel=1e-12)
+    # reversal: the first steps back stick (the force rises by the stick spring)
+    assert not slipping[11]
+    assert forces[11] - forces[10] == pytest.approx(K_T * 1e-7, rel=1e-9)
+    assert slipping[-1] and forces[-1] == pytest.approx(limit, rel=1e-12)
+    # dissipation: mu N times the slip, the elastic stick range taken off at both ends
+    slip_total = (1e-6 - limit / K_T) + (2e-6 - 2 * limit / K_T)
+    assert path.history.dissipated == pytest.approx(limit * slip_total, rel=1e-9)
+
+
+def test_stick_range_converges_as_the_spring_stiffens():
+    """The stick spring regularises Coulomb's law: the slide at which the force reaches
+    mu N falls as k_t grows, and the force at a given slide past it is mu N whatever k_t."""
+    depth, slide = 1e-6, 1e-5
+    found = []
+    for ratio in (0.1, 1.0, 10.0):
+        fs = _block_and_tip(0.3, ratio)
+        terms, table = _terms(fs, _state(0.5 + slide, depth),
+                              FrictionHistory(_state(0.5, depth), {}))
+        found.append((abs(terms.force[0]), 0.3 * table.force[0], 0.3 * table.force[0]
+                      / (ratio * K_T)))
+    for force, limit, stick_range in found:
+        assert force == pytest.approx(limit, rel=1e-12)
+        assert stick_range < slide
+    ranges = [r for _, _, r in found]
+    assert ranges[0] == pytest.approx(10 * ranges[1]) and ranges[1] == pytest.approx(10 * ranges[2])
+
+
+def test_friction_zero_builds_the_frictionless_model(paper_experiment):
+    """friction = 0 (the default) leaves the model without a friction set: the paper's
+    model runs exactly as before; a coefficient on a group gives each polygon its own."""
+    model = build_model(paper_experiment)
+    assert model.contact.friction is None
+    data = paper_experiment.model_dump()
+    data["scales"][0]["friction"] = 0.4
+    rubbing = build_model(scaledskin.design_from_dict(data))
+    mu = rubbing.contact.friction.poly_mu
+    assert len(mu) == len(rubbing.contact.packed.poly_ref)
+    np.testing.assert_array_equal(mu, 0.4)  # every scale and both jaws (the end scales')
+
+
+@pytest.mark.parametrize("bad", [-0.1, float("nan"), float("inf")])
+def test_friction_must_be_a_finite_non_negative_number(paper_experiment, bad):
+    data = paper_experiment.model_dump()
+    data["scales"][0]["friction"] = bad
+    with pytest.raises(scaledskin.DesignError, match="friction"):
+        scaledskin.design_from_dict(data)
