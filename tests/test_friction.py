@@ -11,8 +11,7 @@ import pytest
 import scaledskin
 from scaledskin.model.assembly import build_model
 from scaledskin.model.contact_kernel import ContactSet
-from scaledskin.model.friction import (FrictionHistory, FrictionPath, FrictionSet,
-                                       offset_along)
+from scaledskin.model.friction import FrictionHistory, FrictionPath, FrictionSet, offset_along
 
 E_CT, WIDTH, C1, C2, REG = 3000.0, 10.0, 1.1, 0.23, 1e-2
 #: the stick spring: the law's first-touch stiffness (the module's rule, restated)
@@ -54,7 +53,8 @@ def _internal(fs, q, history) -> np.ndarray:
 
 def test_offset_derivatives_match_finite_differences():
     rng = np.random.default_rng(1)
-    q6, v0, c0 = rng.standard_normal((4, 6)), rng.standard_normal((4, 2)), rng.standard_normal((4, 2))
+    q6 = rng.standard_normal((4, 6))
+    v0, c0 = rng.standard_normal((4, 2)), rng.standard_normal((4, 2))
     u0 = rng.standard_normal((4, 2))
     u0 /= np.linalg.norm(u0, axis=1)[:, None]
     h, grad, hess = offset_along(q6, v0, c0, u0)
