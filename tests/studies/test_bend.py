@@ -135,3 +135,41 @@ def test_a_bend_saves_and_reads_back(tmp_path):
     np.testing.assert_array_equal(back.scale_rotation, result.scale_rotation)
     assert back.locking_curvature == result.locking_curvature
     assert back.onsets == result.onsets
+
+
+def test_a_frictionless_cycle_retraces_its_path_and_gives_back_its_work():
+    """Before any contact the free skin is linear elastic: unloading retraces loading
+    state by state, the work done on it returns to zero (the trapezoid rule is exact on a
+    linear M(kappa)) and nothing is dissipated."""
+    result = bend(experiment(), to=0.015, steps=6, cycle=True)
+    top = int(np.argmax(result.curvature))
+    assert result.cycle and result.curvature[top] == 0.015 and result.curvature[-1] == 0.0
+    kappa = np.linspace(0.0, 0.015, 7)  # the requested states, on both branches
+    up = np.interp(kappa, result.curvature[:top + 1], result.moment[:top + 1])
+    down = np.interp(kappa, result.curvature[top:][::-1], result.moment[top:][::-1])
+    np.testing.assert_allclose(down, up, atol=1e-9 * up.max())
+    assert result.dissipated_per_cycle == 0.0
+    assert abs(result.work[-1]) < 1e-9 * result.work.max()
+    assert np.abs(result.energy_balance).max() < 1e-9 * result.work.max()
+
+
+@pytest.mark.slow
+def test_rubbing_scales_make_a_hysteresis_loop_and_dissipate():
+    """The paper's experiment bent past its lock and back, its scales rubbing (mu = 0.3):
+    the faces pressed together slide as the strip bends on, so the loading moment past the
+    lock stands above the unloading one at the same curvature, the cycle dissipates energy
+    and ends with less work given back than done. The balance W = U - U_0 + D holds to
+    the trapezoid rule's error across the lock's kink, the same as without friction
+    (1.3e-3 of the work measured in both: the moment rises 25-fold inside one step)."""
+    rubbing = bend(experiment(friction=0.3), to=0.03, steps=30, cycle=True)
+    plain = bend(experiment(), to=0.03, steps=30, cycle=True)
+    assert rubbing.status.value == "converged"
+    assert plain.dissipated_per_cycle == 0.0
+    assert rubbing.dissipated_per_cycle > 0.0
+    top = int(np.argmax(rubbing.curvature))
+    kappa = 0.026  # past the lock (0.0219), on both branches
+    up = np.interp(kappa, rubbing.curvature[:top + 1], rubbing.moment[:top + 1])
+    down = np.interp(kappa, rubbing.curvature[top:][::-1], rubbing.moment[top:][::-1])
+    assert up > down
+    for result in (rubbing, plain):
+        assert np.abs(result.energy_balance).max() < 2e-3 * result.work.max()

@@ -310,11 +310,14 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
               help="number of equal steps (each cut adaptively when needed)")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for bending.csv, bending.json and the figures")
+@click.option("--cycle", is_flag=True,
+              help="load to --to-curvature and unload to 0 in as many steps: the hysteresis "
+              "loop of rubbing scales and the energy it dissipates")
 @_MAX_SECONDS
 @_ALLOW_LARGE
 @_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def bend_command(design_file: Path, to: float, steps: int, out: Path,
+def bend_command(design_file: Path, to: float, steps: int, out: Path, cycle: bool,
                  max_seconds: float | None, allow_large: bool, formats: str,
                  quiet: bool) -> None:
     """Bend DESIGN_FILE purely: turn the clamps in opposite senses to --to-curvature, the
@@ -330,11 +333,13 @@ def bend_command(design_file: Path, to: float, steps: int, out: Path,
     _check(lambda: check_bend(design, to, steps, max_seconds, allow_large),
            {"to": "--to-curvature"})
     _out_folder(out)
-    with tqdm(total=steps, desc="bend", unit="step", leave=False, disable=quiet) as bar:
+    total = 2 * steps if cycle else steps
+    with tqdm(total=total, desc="bend", unit="step", leave=False, disable=quiet) as bar:
         result = _run_study(
             "bending study", out,
             lambda: bend(design, to=to, steps=steps, max_seconds=max_seconds,
-                         allow_large=allow_large, progress=_advance(bar)), formats=figures)
+                         allow_large=allow_large, progress=_advance(bar), cycle=cycle),
+            formats=figures)
     unit = design.units.length
     reached = (f"{len(result.curvature)} states to kappa = {result.curvature[-1]:.6g} 1/{unit}"
                if len(result.curvature) else "no state")
@@ -342,6 +347,9 @@ def bend_command(design_file: Path, to: float, steps: int, out: Path,
     click.echo(f"{result.status}: {reached}; first contact at "
                + (f"kappa = {first:.4g}" if first is not None else "none")
                + "; locks at " + (f"kappa = {lock:.4g}" if lock is not None else "none")
+               + (f"; dissipated {result.dissipated_per_cycle:.4g} {design.units.force} "
+                  f"{unit} "
+                  "over the cycle" if cycle else "")
                + f"; files in {out}")
     _fail_unless_converged("bending study", result)
 
