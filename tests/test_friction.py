@@ -14,11 +14,10 @@ from scaledskin.model.contact_kernel import ContactSet
 from scaledskin.model.friction import FrictionHistory, FrictionPath, FrictionSet, offset_along
 
 E_CT, WIDTH, C1, C2, REG = 3000.0, 10.0, 1.1, 0.23, 1e-2
-#: the stick spring: the law's first-touch stiffness (the module's rule, restated)
-K_T = (2.0 - C2) * C1 * WIDTH * E_CT * REG ** (C2 - 1.0)
+S0 = 1e-6  # the pre-sliding slip: STICK_SLIP times the block's length, 1
 
 
-def _block_and_tip(mu: float, stick_ratio: float = 1.0) -> FrictionSet:
+def _block_and_tip(mu: float, stick_slip: float = S0) -> FrictionSet:
     """Body 0, a triangle whose lowest vertex (its reference point) is a tip; body 1, a
     unit square from (0, 0) to (1, 1). DOFs: (X, Y, Th) of the triangle, then the
     square's."""
@@ -30,7 +29,7 @@ def _block_and_tip(mu: float, stick_ratio: float = 1.0) -> FrictionSet:
         poly_body=np.array([0, 1], dtype=np.int64), poly_length=np.array([1.0, 1.0]),
         body_first_poly=np.array([0, 1, 2], dtype=np.int64),
         body_modulus=np.array([E_CT, E_CT]), width=WIDTH, c1=C1, c2=C2, regularization=REG)
-    return FrictionSet(packed, np.array([mu, mu]), stick_ratio)
+    return FrictionSet(packed, np.array([mu, mu]), stick_slip)
 
 
 def _state(x: float, depth: float, turn: float = 0.0, block=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -71,7 +70,7 @@ def test_offset_derivatives_match_finite_differences():
 @pytest.mark.parametrize("slide", [2e-10, 2e-3], ids=["stick", "slip"])
 def test_consistent_tangent_matches_finite_differences(slide):
     """From a history where the tip stuck at x = 0.5, the trial state slid by ``slide``:
-    within the stick range (mu N / k_t ~ 3e-4 here) or past it. The tangent, unsymmetric
+    within the stick range (s0 = 1e-6 here) or past it. The tangent, unsymmetric
     in slip (the normal force's gradient), is the derivative of the internal force with
     the history held, every DOF of both bodies moved."""
     fs = _block_and_tip(mu=0.3)
@@ -83,8 +82,10 @@ def test_consistent_tangent_matches_finite_differences(slide):
     terms, _ = _terms(fs, q, history)
     assert len(terms.dofs) == 1
     assert bool(terms.slipping[0]) == (slide > 1e-3)
-    tangent = np.zeros((6, 6))
-    tangent[np.ix_(terms.dofs[0], terms.dofs[0])] = terms.tangent[0]
+    tangent = np.zeros((6, 6))  # the consistent tangent: the held limits' and the coupling
+    tangent[np.ix_(terms.dofs[0], terms.dofs[0])] = terms.tangent[0] + terms.coupling[0]
+    np.testing.assert_allclose(terms.tangent[0], terms.tangent[0].T, atol=1e-12 * np.abs(
+        terms.tangent[0]).max())  # the incremental potential's Hessian
     step = 1e-9
     for j in range(6):
         dq = np.zeros(6)
@@ -96,16 +97,15 @@ def test_consistent_tangent_matches_finite_differences(slide):
         assert np.abs(tangent - tangent.T).max() > 1e-3 * np.abs(tangent).max()
 
 
-def test_slide_reaches_mu_n_holds_and_unloading_sticks():
-    """The tip pressed into the block at a fixed depth (a fixed normal force N) and moved
-    along its top face: the tangential reaction rises with the stick spring, reaches mu N
-    and holds there while the tip slides; moved back, it first falls with the same stick
-    spring (unloading sticks), then slides at -mu N. The dissipated energy is mu N times
-    the slip."""
-    mu, depth = 0.25, 1e-6  # N ~ 2 N: a stick range mu N / k_t of 2.5e-7
-    fs = _block_and_tip(mu)
+def _slide_cycle(mu: float, depth: float, travel: float, stick_slip: float = S0,
+                 steps: int = 10):
+    """The tip pressed into the block at a fixed depth and moved by ``travel`` along its
+    top face and back past its start by as much: the tangential force on the tip, the
+    normal force, the regimes and the friction history at each state."""
+    fs = _block_and_tip(mu, stick_slip)
     path = FrictionPath.start(_state(0.5, depth))
-    moves = np.concatenate([np.linspace(0.0, 1e-6, 11), np.linspace(1e-6, -1e-6, 21)[1:]])
+    moves = np.concatenate([np.linspace(0.0, travel, steps + 1),
+                            np.linspace(travel, -travel, 2 * steps + 1)[1:]])
     forces, normals, slipping = [], [], []
     for x in moves:
         q = _state(0.5 + x, depth)
@@ -113,38 +113,47 @@ def test_slide_reaches_mu_n_holds_and_unloading_sticks():
         forces.append(-terms.gradient[0, 0])  # on the tip along +x: minus the internal force
         normals.append(table.force[0])
         slipping.append(bool(terms.slipping[0]))
-        path.commit(q, type("E", (), {"friction": terms})())
-    forces, n = np.array(forces), normals[0]
+        path.commit(q, type("Accepted", (), {"friction": terms})())
+    return np.array(forces), np.array(normals), slipping, path
+
+
+def test_slide_reaches_mu_n_holds_and_unloading_sticks():
+    """The tip pressed into the block at a fixed depth (a fixed normal force N) and moved
+    along its top face: the tangential reaction rises with the stick spring mu N / s0,
+    reaches mu N and holds there while the tip slides; moved back, it first falls with the
+    same stick spring (unloading sticks), then slides at -mu N. The dissipated energy is
+    mu N times the slip."""
+    mu, depth, travel = 0.25, 1e-3, 5e-6  # steps of 5e-7, half the pre-sliding slip
+    forces, normals, slipping, path = _slide_cycle(mu, depth, travel)
+    n = normals[0]
     np.testing.assert_allclose(normals, n, rtol=1e-12)  # the depth holds N
     limit = mu * n
     # loading: the stick spring, then mu N against the motion
-    assert forces[1] == pytest.approx(-K_T * 1e-7, rel=1e-9)
+    assert not slipping[1] and forces[1] == pytest.approx(-0.5 * limit, rel=1e-9)
     assert slipping[10] and forces[10] == pytest.approx(-limit, rel=1e-12)
-    # reversal: the first steps back stick (the force rises by the stick spring)
+    # reversal: the first step back sticks (the force rises by the stick spring)
     assert not slipping[11]
-    assert forces[11] - forces[10] == pytest.approx(K_T * 1e-7, rel=1e-9)
+    assert forces[11] - forces[10] == pytest.approx(0.5 * limit, rel=1e-9)
     assert slipping[-1] and forces[-1] == pytest.approx(limit, rel=1e-12)
-    # dissipation: mu N times the slip, the elastic stick range taken off at both ends
-    slip_total = (1e-6 - limit / K_T) + (2e-6 - 2 * limit / K_T)
+    # dissipation: mu N times the slip, the pre-sliding slip taken off at each start
+    slip_total = (travel - S0) + (2 * travel - 2 * S0)
     assert path.history.dissipated == pytest.approx(limit * slip_total, rel=1e-9)
 
 
-def test_stick_range_converges_as_the_spring_stiffens():
-    """The stick spring regularises Coulomb's law: the slide at which the force reaches
-    mu N falls as k_t grows, and the force at a given slide past it is mu N whatever k_t."""
-    depth, slide = 1e-6, 1e-5
-    found = []
-    for ratio in (0.1, 1.0, 10.0):
-        fs = _block_and_tip(0.3, ratio)
-        terms, table = _terms(fs, _state(0.5 + slide, depth),
-                              FrictionHistory(_state(0.5, depth), {}))
-        found.append((abs(terms.force[0]), 0.3 * table.force[0], 0.3 * table.force[0]
-                      / (ratio * K_T)))
-    for force, limit, stick_range in found:
-        assert force == pytest.approx(limit, rel=1e-12)
-        assert stick_range < slide
-    ranges = [r for _, _, r in found]
-    assert ranges[0] == pytest.approx(10 * ranges[1]) and ranges[1] == pytest.approx(10 * ranges[2])
+def test_the_regularisation_converges_as_the_pre_sliding_slip_shrinks():
+    """The pre-sliding slip s0 regularises Coulomb's law: the cycle's dissipation tends to
+    mu N times the distance slid (3 travel) as s0 falls, its error 3 mu N s0, and the force
+    in the slide is mu N whatever s0."""
+    mu, depth, travel = 0.3, 1e-3, 1e-5
+    errors = []
+    for s0 in (1e-6, 1e-7, 1e-8):
+        forces, normals, _, path = _slide_cycle(mu, depth, travel, s0, steps=20)
+        limit = mu * normals[0]
+        assert forces[20] == pytest.approx(-limit, rel=1e-12)
+        errors.append(limit * 3 * travel - path.history.dissipated)
+    assert errors[0] == pytest.approx(3 * mu * normals[0] * 1e-6, rel=1e-6)
+    assert errors[1] == pytest.approx(errors[0] / 10, rel=1e-6)
+    assert errors[2] == pytest.approx(errors[1] / 10, rel=1e-6)
 
 
 def test_friction_zero_builds_the_frictionless_model(paper_experiment):

@@ -157,5 +157,100 @@ def main(quick: bool) -> None:
         print("| " + " | ".join(row) + " |", flush=True)
 
 
+
+
+# --------------------------------------------------------------------------- friction
+# (docs/imbricated.md, "Friction": the tip sliding on the next plate against mu N)
+
+
+def _arms(theta: float, kappa: float) -> tuple[float, float]:
+    """``(dg/dtheta, ds/dtheta)``: how a common lift of the scales opens the gap and slides
+    the contact point along the next plate (eqs. 5, 6)."""
+    psi, radius = kappa * PITCH, 1.0 / kappa - TM / 2.0
+    return (radius * (math.sin(psi) * math.cos(theta) - (1 - math.cos(psi)) * math.sin(theta)),
+            radius * (math.sin(psi) * math.sin(theta) + (1 - math.cos(psi)) * math.cos(theta)))
+
+
+def critical_friction(theta0: float) -> float:
+    """``mu_c``: above it the skin locks at engagement (eq. 8)."""
+    g_theta, s_theta = _arms(theta0, engagement(theta0))
+    return g_theta / s_theta
+
+
+def friction_lock(theta0: float, mu: float) -> float:
+    """Where the tip's normal force runs away, ``dg/dtheta = mu ds/dtheta`` (eq. 7); the
+    engagement above ``mu_c``."""
+    k_e = engagement(theta0)
+    if mu >= critical_friction(theta0):
+        return k_e
+
+    def margin(kappa):
+        g_theta, s_theta = _arms(inclination_at(theta0, kappa), kappa)
+        return g_theta - mu * s_theta
+    return brentq(margin, k_e * (1 + 1e-9), lock() * (1 - 1e-9))
+
+
+def moment_law_friction(theta0: float, mu: float, kappa: float, h: float = 1e-7) -> float:
+    """The moment of the energy law with the work of friction (eq. 9): ``M = E I kappa +
+    (K / p) (theta - theta0) theta' + (mu / p) N s'``, ``N = K (theta - theta0) /
+    (dg/dtheta - mu ds/dtheta)``, ``s = l cos(psi) - dg/dtheta`` the contact point on the
+    next plate."""
+    def slide(k):
+        return PLATE * math.cos(k * PITCH) - _arms(inclination_at(theta0, k), k)[0]
+    theta = inclination_at(theta0, kappa)
+    slope = (inclination_at(theta0, kappa + h) - theta) / h
+    g_theta, s_theta = _arms(theta, kappa)
+    normal = K * (theta - theta0) / (g_theta - mu * s_theta)
+    return (EI * kappa + K / PITCH * (theta - theta0) * slope
+            + mu / PITCH * normal * (slide(kappa + h) - slide(kappa)) / h)
+
+
+def stiffened_friction(theta0: float, mu: float, ratio: float = 10.0,
+                       h: float = 1e-8) -> float:
+    """Where the frictional law's tangent stiffness reaches ``ratio`` times ``E I``."""
+    def excess(kappa):
+        slope = (moment_law_friction(theta0, mu, kappa + h)
+                 - moment_law_friction(theta0, mu, kappa - h)) / (2 * h)
+        return slope - ratio * EI
+    k_e, k_f = engagement(theta0), friction_lock(theta0, mu)
+    return brentq(excess, k_e + 0.01 * (k_f - k_e), k_f * (1 - 1e-5))
+
+
+def frictional(inclination: float, mu: float) -> scaledskin.Design:
+    data = design(inclination).to_dict()
+    data["scales"][0]["friction"] = mu
+    data["name"] = f"imbricated {inclination:g} deg, mu = {mu:g}"
+    return scaledskin.design_from_dict(data)
+
+
+def main_friction(cases: list[tuple[float, float]]) -> None:
+    print("| inclination, mu | mu_c | engagement | friction lock (eq. 7) | lock: 10 x EI "
+          "stiffness, law / model | M halfway to the lock: law / model | states, s |")
+    print("|---|---|---|---|---|---|---|")
+    for degrees, mu in cases:
+        theta0 = math.radians(degrees)
+        k_e, k_f, mu_c = engagement(theta0), friction_lock(theta0, mu), critical_friction(theta0)
+        started = time.perf_counter()
+        result = bend(frictional(degrees, mu), to=min(1.04 * lock(), 2 * math.pi / LENGTH),
+                      steps=200)
+        seconds = time.perf_counter() - started
+        found = result.locking_curvature
+        if mu >= mu_c:
+            lock_cell = (f"immediate / {found:.4g} ({found / k_e - 1:+.1%} of engagement)"
+                         if found else "immediate / none")
+            moment_cell = "-"
+        else:
+            lock_cell = _pct(found, stiffened_friction(theta0, mu)) if found else "none"
+            i = _at(result, k_e + 0.5 * (k_f - k_e))
+            moment_cell = _pct(result.moment[i],
+                               moment_law_friction(theta0, mu, result.curvature[i]))
+        print(f"| {degrees:g} deg, {mu:g} | {mu_c:.3f} | {k_e:.4g} | {k_f:.4g} | {lock_cell} "
+              f"| {moment_cell} | {len(result.curvature)}, {seconds:.0f} |", flush=True)
+
+
 if __name__ == "__main__":
-    main("--quick" in sys.argv)
+    if "--friction" in sys.argv:  # e.g. --friction 15:0.1,15:0.2,45:1.0
+        spec = sys.argv[sys.argv.index("--friction") + 1]
+        main_friction([tuple(float(x) for x in case.split(":")) for case in spec.split(",")])
+    else:
+        main("--quick" in sys.argv)

@@ -153,23 +153,41 @@ def test_a_frictionless_cycle_retraces_its_path_and_gives_back_its_work():
     assert np.abs(result.energy_balance).max() < 1e-9 * result.work.max()
 
 
+def imbricated_chain(friction: float, count: int = 4):
+    """Imbricated plates on hinges (docs/imbricated.md's short plates, 15 degrees): each
+    tip slides along the next plate as the chain bends."""
+    pitch, foot, length = 2.0, 0.5, count * 2.0 + 4.0
+    first = (length - (count - 1) * pitch - foot) / 2.0
+    return scaledskin.design_from_dict({
+        "membrane": {"length": length, "thickness": 1.0, "width": 10.0, "modulus": 450.0},
+        "scales": [{"face": "top", "positions": [first + pitch * i for i in range(count)],
+                    "length": foot, "thickness": 0.1, "contact_modulus": 3000.0,
+                    "shape": "imbricated", "inclination": 15.0, "plate_length": 6.0,
+                    "friction": friction}],
+        "bond": {"kind": "hinge", "hinge_stiffness": 0.5},
+        "mesh": {"elements_per_segment": 2},
+        "limits": OFF})
+
+
 @pytest.mark.slow
 def test_rubbing_scales_make_a_hysteresis_loop_and_dissipate():
-    """The paper's experiment bent past its lock and back, its scales rubbing (mu = 0.3):
-    the faces pressed together slide as the strip bends on, so the loading moment past the
-    lock stands above the unloading one at the same curvature, the cycle dissipates energy
-    and ends with less work given back than done. The balance W = U - U_0 + D holds to
-    the trapezoid rule's error across the lock's kink, the same as without friction
-    (1.3e-3 of the work measured in both: the moment rises 25-fold inside one step)."""
-    rubbing = bend(experiment(friction=0.3), to=0.03, steps=30, cycle=True)
-    plain = bend(experiment(), to=0.03, steps=30, cycle=True)
-    assert rubbing.status.value == "converged"
+    """Imbricated plates bent past engagement and back, rubbing (mu = 0.2): each tip slides
+    along the next plate, against friction both ways, so the loading moment stands above
+    the unloading one at the same curvature, the cycle dissipates energy and the work done
+    on the skin is not given back. The balance W = U - U_0 + D closes to the trapezoid
+    rule's error (measured 2.9e-6 of the work done in loading with friction, 2.7e-7
+    without)."""
+    rubbing = bend(imbricated_chain(0.2), to=0.1, steps=20, cycle=True)
+    plain = bend(imbricated_chain(0.0), to=0.1, steps=20, cycle=True)
+    assert rubbing.status.value == plain.status.value == "converged"
     assert plain.dissipated_per_cycle == 0.0
     assert rubbing.dissipated_per_cycle > 0.0
     top = int(np.argmax(rubbing.curvature))
-    kappa = 0.026  # past the lock (0.0219), on both branches
+    kappa = 0.08  # engaged (from 0.040) on both branches
     up = np.interp(kappa, rubbing.curvature[:top + 1], rubbing.moment[:top + 1])
     down = np.interp(kappa, rubbing.curvature[top:][::-1], rubbing.moment[top:][::-1])
     assert up > down
-    for result in (rubbing, plain):
-        assert np.abs(result.energy_balance).max() < 2e-3 * result.work.max()
+    # what the cycle kept is what friction dissipated
+    assert rubbing.work[-1] == pytest.approx(rubbing.dissipated_per_cycle, rel=0.1)
+    assert np.abs(rubbing.energy_balance).max() < 1e-5 * rubbing.work.max()
+    assert np.abs(plain.energy_balance).max() < 1e-6 * plain.work.max()

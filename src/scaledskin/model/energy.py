@@ -18,7 +18,7 @@ from .assembly import Model
 from .contact import BodyContact
 from .contact_kernel import ContactTable
 from .friction import FrictionHistory, FrictionTerms
-from .tangent import BandedTangent, add_skew, add_terms
+from .tangent import BandedTangent, add_coupling, add_terms
 
 __all__ = ["Evaluation", "dense_hessian", "element_coordinates", "energy", "evaluate"]
 
@@ -28,11 +28,13 @@ class Evaluation:
     """The potential at one state.
 
     ``energy`` = ``membrane_energy`` (beams and bonds) + ``contact_energy`` +
-    ``probe_energy`` (the probe spring and any dead load's potential) + ``friction_energy``
-    (the stick springs', :mod:`.friction`; force length); ``gradient`` (n_dof,);
-    ``tangent`` the free-free Hessian (:class:`~.tangent.BandedTangent`, or None; with
-    friction its skew part too); ``contacts`` the penetrating vertices; ``friction`` the
-    frictional terms (:class:`~.friction.FrictionTerms`) where friction acts.
+    ``probe_energy`` (the probe spring and any dead load's potential), force length, plus
+    with friction its incremental potential (:mod:`.friction`: what the step's Newton
+    descends; :attr:`stored_energy` adds the stick springs' ``friction_energy`` instead);
+    ``gradient`` (n_dof,); ``tangent`` the free-free Hessian
+    (:class:`~.tangent.BandedTangent`, or None; with friction's coupling beside it);
+    ``contacts`` the penetrating vertices; ``friction`` the frictional terms
+    (:class:`~.friction.FrictionTerms`) where friction acts.
     """
 
     energy: float
@@ -44,6 +46,15 @@ class Evaluation:
     probe_energy: float = 0.0
     friction_energy: float = 0.0
     friction: FrictionTerms | None = None
+
+    @property
+    def stored_energy(self) -> float:
+        """The energy the skin stores (force length): membrane, contact, probe and the
+        stick springs of friction; ``energy`` where there is no friction."""
+        if self.friction is None:
+            return self.energy
+        return self.membrane_energy + self.contact_energy + self.probe_energy + \
+            self.friction_energy
 
     @property
     def n_contacts(self) -> int:
@@ -61,11 +72,17 @@ def element_coordinates(model: Model, q: np.ndarray) -> np.ndarray:
     return model.beams.coordinates(q)
 
 
-def energy(model: Model, q: np.ndarray) -> float:
-    """Total potential at ``q``, force length (no derivatives)."""
+def energy(model: Model, q: np.ndarray, friction: FrictionHistory | None = None,
+           frozen: dict | None = None) -> float:
+    """Total potential at ``q``, force length (no derivatives); with a frictional model
+    and its history, friction's incremental potential added, the Coulomb limits of
+    ``frozen`` held (:meth:`.friction.FrictionSet.terms`)."""
     total = sum(s.energy(q) for s in model.elements)
     if model.contact is not None:
         total += model.contact.energy(q)
+        if friction is not None and model.contact.friction is not None:
+            table = model.contact.terms(q, False).table
+            total += model.contact.friction.potential(q, table, friction, frozen)
     return float(total)
 
 
@@ -102,23 +119,21 @@ def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True,
                       contact.hessian if with_hessian else _NO_HESSIAN, layout.position,
                       gradient, band)
         u_c, table = contact.energy, contact.table
-    terms, u_f, skew = None, 0.0, None
+    terms, u_f, u_inc, coupling = None, 0.0, 0.0, None
     if friction is not None and contact is not None and model.contact.friction is not None:
         terms = model.contact.friction.terms(q, table, friction, with_hessian)
-        u_f = terms.energy
         if len(terms.dofs):
-            h_f = terms.tangent
+            u_f, u_inc = terms.energy, terms.potential
             add_terms(terms.dofs, terms.gradient,
-                      0.5 * (h_f + h_f.transpose(0, 2, 1)) if with_hessian else _NO_HESSIAN,
+                      terms.tangent if with_hessian else _NO_HESSIAN,
                       layout.position, gradient, band)
-            if with_hessian:
-                skew = np.zeros_like(band)
-                add_skew(terms.dofs, 0.5 * (h_f - h_f.transpose(0, 2, 1)), layout.position,
-                         skew)
+            if with_hessian and terms.slipping.any():
+                coupling = np.zeros((2 * band.shape[0] - 1, band.shape[1]), order="F")
+                add_coupling(terms.dofs, terms.coupling, layout.position, coupling)
         else:
             terms = None
-    return Evaluation(u_m + u_c + u_p + u_f, u_m, u_c, gradient,
-                      BandedTangent(band, layout.order, skew) if with_hessian else None,
+    return Evaluation(u_m + u_c + u_p + u_inc, u_m, u_c, gradient,
+                      BandedTangent(band, layout.order, coupling) if with_hessian else None,
                       table, u_p, u_f, terms)
 
 

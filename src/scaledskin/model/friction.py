@@ -18,37 +18,54 @@ Slip and its history
     frame, at the last converged state, so ``g`` is the relative slip since then.
 
 Law and return mapping (per step, from the last converged state)
-    The stick spring ``k_t`` (:data:`STICK_STIFFNESS` times the contact law's first-touch
-    normal stiffness ``k0 = (2 - C2) C1 w E_ct r**(C2 - 1)``, :mod:`.contact`) carries
-    ``F_t = k_t g`` while ``k_t |g| <= mu F_n``, ``F_n`` the contact's normal force:
-    *stick*, whose energy ``k_t g**2 / 2`` is stored. Beyond, *slip*: ``F_t = mu F_n
-    sign(g)``, the anchor follows the vertex to ``g_e = sign(g) mu F_n / k_t`` (the trial
-    state returned to the Coulomb cone), and the slip ``|g - g_e|`` dissipates
-    ``mu F_n |g - g_e|``. The stick spring is a regularisation: the elastic slip
-    ``mu F_n / k_t`` is of the order of the normal penetration (about 5e-7 mm per newton
-    with the paper's scales), and results converge as ``k_t`` grows (tested).
+    A contact sticks elastically until it has slipped the *pre-sliding slip* ``s0``
+    (:data:`STICK_SLIP` times the penetrated scale's length ``L``), then slides: the stick
+    spring is ``k_t = mu F_n / s0``, ``F_n`` the contact's normal force, so ``F_t = k_t g``
+    while ``|g| <= s0`` (*stick*, its energy ``k_t g**2 / 2`` stored). Beyond, *slip*:
+    ``F_t = mu F_n sign(g)``, the anchor follows the vertex to ``g_e = sign(g) s0`` (the
+    trial state returned to the Coulomb cone), and the slip ``|g - g_e|`` dissipates
+    ``mu F_n |g - g_e|``. ``s0`` is the regularisation, the characteristic slip of Dahl's
+    friction model: the force reaches ``mu F_n`` after ``s0`` whatever the load, and a
+    cycle's dissipation converges as ``s0`` falls, its error ``mu F_n s0`` at each onset of
+    sliding (tested). Why not a stiff constant spring: with the law's first-touch
+    stiffness the stick range ``mu F_n / k_t`` of a lightly loaded contact is 1e-9 mm,
+    every Newton iterate flipped the contacts between stick and slip and between slip
+    directions, and a chain of imbricated scales stalled after engagement; with
+    ``s0 = 1e-6 L`` it bends to the end (1e-7 L stalls again).
 
-Consistent tangent
-    Stick: ``k_t (grad g grad g^T + g hess g)``, symmetric. Slip: ``mu sign(g) (grad g
-    grad F_n^T + F_n hess g)``, unsymmetric (``grad F_n = k_n grad delta``, ``k_n`` the
-    normal law's stiffness and ``delta`` the depth along the edge's inward normal; where the
-    penetrated edge does not face the vertex, :mod:`.contact`'s blend, the facing depth's
-    gradient stands for the blended one). The solver takes it whole
-    (:func:`scaledskin.solve.linalg.solve_indefinite`); its symmetric part goes into the band
-    that the stability tests read, its skew part beside it.
+Consistent tangent and the step's Newton
+    With the Coulomb limits ``mu F_n`` held, friction derives from the step's incremental
+    potential (stick: ``k_t g**2 / 2``; slip: ``mu F_n (|g| - s0 / 2)``): its Hessian,
+    ``k_t (grad g grad g^T + g hess g)`` in stick and ``mu F_n sign(g) hess g`` in slip, is
+    symmetric and goes into the band; Newton descends that potential with the energy line
+    search, as it does the frictionless one. The limits' dependence on the state adds the
+    *coupling* ``dF_t/d(mu F_n) grad g (mu k_n grad delta)^T`` (``g / s0`` in stick,
+    ``sign(g)`` in slip; ``k_n`` the normal law's stiffness and ``delta`` the depth along
+    the edge's inward normal; where the penetrated edge does not face the vertex,
+    :mod:`.contact`'s blend, the facing depth's gradient stands for the blended one),
+    unsymmetric. Once two iterates agree on the contacts and their regimes, Newton takes
+    the consistent tangent whole by LU (:func:`scaledskin.solve.linalg.solve_indefinite`)
+    and converges quadratically; both parts are tested against finite differences.
 
 Stability of a frictional state
     Friction is not conservative: there is no potential whose minimum is the state. A state
-    is called stable when the symmetric part of its consistent tangent, with each contact
-    in the regime (stick or slip) it is in, is positive definite: every small move from it
-    that keeps the regimes takes positive second-order work (Hill's criterion). Sticking
-    contacts count with their stick springs, so a jammed frictional skin is stable.
+    is called stable when the Hessian of its step's incremental potential (the Coulomb
+    limits held, each contact in the regime it is in) is positive definite: the state
+    minimises the energy stored plus the energy the step would dissipate, the incremental
+    criterion of dissipative systems (Petryk). Sticking contacts count with their stick
+    springs, so a frictionally jammed skin is stable. The coupling, which the limits' change
+    with the normal forces adds, is left out of the verdict.
 
 Energy
     The stored energy adds the stick springs' ``k_t g_e**2 / 2``; the dissipated energy is
     accumulated over the path (:class:`FrictionPath`), each step's slip weighted by the mean
     of the Coulomb limit ``mu F_n`` at its two ends (the trapezoid rule, as the work done on
     the skin is summed; exact where the normal force holds).
+
+Path
+    A frictional path is followed in steps of its parameter only (no arc-length
+    continuation: its trial states on copies of the path would need copies of the
+    history).
 """
 
 from __future__ import annotations
@@ -60,11 +77,13 @@ import numpy as np
 
 from .contact_kernel import ContactSet, ContactTable, _law
 
-__all__ = ["STICK_STIFFNESS", "FrictionHistory", "FrictionPath", "FrictionSet",
+__all__ = ["STICK_SLIP", "FrictionHistory", "FrictionPath", "FrictionSet",
            "FrictionTerms", "offset_along"]
 
-#: the stick spring ``k_t`` in units of the contact law's first-touch normal stiffness
-STICK_STIFFNESS = 1.0
+#: the pre-sliding slip ``s0``, in units of the penetrated scale's length ``L``: a contact
+#: sticks elastically until it has slipped this far, then slides (the stick spring
+#: ``k_t = mu F_n / s0``)
+STICK_SLIP = 1e-6
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -127,16 +146,21 @@ class FrictionHistory(NamedTuple):
 
 class FrictionTerms(NamedTuple):
     """Friction at one trial state: per frictional contact (``k`` rows) the DOFs (k, 6)
-    ``(A, B)``, the internal force (k, 6) and the consistent tangent (k, 6, 6), not
-    symmetric; the stored stick energy (force length); and the state it would leave if
-    accepted: the returned anchors, ``slipping`` (k,) bool, the signed tangential force
-    ``force`` (k,), the normal force ``normal`` (k,), the Coulomb limit ``limit`` (k,)
-    and the step's ``dissipated`` energy."""
+    ``(A, B)``, the internal force (k, 6), the tangent with the Coulomb limits held
+    (k, 6, 6, symmetric: the incremental potential's Hessian) and the ``coupling``
+    (k, 6, 6) that the limits' dependence on the normal force adds (the consistent tangent
+    is their sum, not symmetric); the stored stick energy ``energy`` and the incremental
+    ``potential`` (force length); and the state it would leave if accepted: the returned
+    anchors, ``slipping`` (k,) bool, the signed tangential force ``force`` (k,), the
+    normal force ``normal`` (k,), the Coulomb limit ``limit`` (k,) and the step's
+    ``dissipated`` energy."""
 
     dofs: np.ndarray
     gradient: np.ndarray
     tangent: np.ndarray
+    coupling: np.ndarray
     energy: float
+    potential: float
     keys: tuple
     anchors: np.ndarray
     slipping: np.ndarray
@@ -154,7 +178,8 @@ class FrictionTerms(NamedTuple):
 
 def _empty_terms() -> FrictionTerms:
     return FrictionTerms(np.zeros((0, 6), dtype=np.int64), np.zeros((0, 6)),
-                         np.zeros((0, 6, 6)), 0.0, (), np.zeros((0, 2)),
+                         np.zeros((0, 6, 6)), np.zeros((0, 6, 6)), 0.0, 0.0, (),
+                         np.zeros((0, 2)),
                          np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0), np.zeros(0),
                          0.0)
 
@@ -162,15 +187,16 @@ def _empty_terms() -> FrictionTerms:
 @dataclass(frozen=True, eq=False)
 class FrictionSet:
     """Coulomb friction on a model's contact: the packed bodies (``packed``), each
-    polygon's coefficient ``poly_mu`` (n_p,) and the stick spring's ratio."""
+    polygon's coefficient ``poly_mu`` (n_p,) and the pre-sliding slip ``stick_slip`` (in
+    units of the penetrated scale's length)."""
 
     packed: ContactSet
     poly_mu: np.ndarray
-    stick_ratio: float = STICK_STIFFNESS
+    stick_slip: float = STICK_SLIP
 
     @classmethod
     def from_model(cls, model, packed: ContactSet,
-                   stick_ratio: float = STICK_STIFFNESS) -> FrictionSet | None:
+                   stick_slip: float = STICK_SLIP) -> FrictionSet | None:
         """The model's friction, or None where every coefficient is 0 (the paper's model,
         which then runs exactly as without this module)."""
         mu = [m for b in model.contact_bodies
@@ -180,9 +206,9 @@ class FrictionSet:
             raise ValueError("one friction coefficient per polygon is needed")
         if not (poly_mu > 0.0).any():
             return None
-        if not stick_ratio > 0.0:
-            raise ValueError(f"the stick spring's ratio must be > 0 (got {stick_ratio})")
-        return cls(packed, poly_mu, float(stick_ratio))
+        if not stick_slip > 0.0:
+            raise ValueError(f"the pre-sliding slip must be > 0 (got {stick_slip})")
+        return cls(packed, poly_mu, float(stick_slip))
 
     def _contacts(self, table: ContactTable):
         """Per record: bodies A (the vertex's) and B (the edge's), their global polygons,
@@ -202,9 +228,13 @@ class FrictionSet:
                 ints[use, 7], mu[use], table.floats[use], use)
 
     def terms(self, q: np.ndarray, table: ContactTable | None,
-              history: FrictionHistory, with_hessian: bool = True) -> FrictionTerms:
+              history: FrictionHistory, with_hessian: bool = True,
+              frozen: dict | None = None) -> FrictionTerms:
         """Friction of the contacts in ``table`` at the trial state ``q``, stepped from
-        ``history`` by the return mapping of the module docstring."""
+        ``history`` by the return mapping of the module docstring; ``frozen`` ``{key:
+        limit}`` holds the Coulomb limits of an iterate (a line search's trials, judged on
+        the incremental potential of the iterate they start from: a contact the iterate
+        lacked has no friction there)."""
         if table is None or table.n_records == 0:
             return _empty_terms()
         p = self.packed
@@ -242,37 +272,53 @@ class FrictionSet:
         modulus_b = p.body_modulus[body_b]
         modulus = 2.0 / (1.0 / modulus_a + 1.0 / modulus_b)
         c1, c2, reg = p.c1, p.c2, p.regularization
-        k_t = self.stick_ratio * (2.0 - c2) * c1 * p.width * modulus * reg ** (c2 - 1.0)
         limit = mu * normal
-        slipping = k_t * np.abs(g) > limit
+        if frozen is not None:  # a trial: the iterate's limits; a contact it lacked, none
+            limit = np.array([frozen.get(key, 0.0) for key in keys])
+        reach = self.stick_slip * p.poly_length[poly_b]  # s0, length
+        k_t = limit / reach
+        slipping = (np.abs(g) > reach) & (limit > 0.0)
         sign = np.sign(g)
         force = np.where(slipping, sign * limit, k_t * g)
-        elastic = force / k_t
+        elastic = np.where(slipping, sign * reach, g)
         slip = np.where(slipping, g - elastic, 0.0)
         gradient = force[:, None] * dg
+        # the incremental potential: the stick spring's energy, and past the limit its
+        # continuation at the constant force (the step's dissipation, held limits)
+        potential = np.where(slipping, limit * (np.abs(g) - 0.5 * reach), 0.5 * k_t * g**2)
         tangent = np.zeros((len(g), 6, 6))
+        coupling = np.zeros((len(g), 6, 6))
         if with_hessian:
             stick = ~slipping
             tangent[stick] = k_t[stick, None, None] * (
                 dg[stick, :, None] * dg[stick, None, :] + g[stick, None, None] * hg[stick])
             if slipping.any():
                 s = slipping
+                tangent[s] = (limit[s] * sign[s])[:, None, None] * hg[s]
+            s = limit > 0.0  # every contact's force scales with its limit
+            if s.any() and frozen is None:
                 lengths = p.poly_length[poly_b[s]]
                 k_n = np.array([_law(d, L, p.width, m, c1, c2, reg)[2]
                                 for d, L, m in zip(floats[s, 0], lengths, modulus[s],
                                                    strict=True)])
                 _, d_delta, _ = offset_along(q6[s], v0[s], e0[s], n0[s])
-                d_normal = k_n[:, None] * d_delta
-                tangent[s] = (mu[s] * sign[s])[:, None, None] * (
-                    dg[s, :, None] * d_normal[:, None, :]
-                    + normal[s, None, None] * hg[s])
+                d_limit = (mu[s] * k_n)[:, None] * d_delta
+                # d force / d limit: sign(g) in slip, g / s0 in stick
+                dforce = np.where(slipping[s], sign[s], g[s] / reach[s])
+                coupling[s] = dforce[:, None, None] * dg[s, :, None] * d_limit[:, None, :]
         returned = anchors + slip[:, None] * t0
         # the slip weighted by the mean Coulomb limit of the step's two ends (a contact
         # that began in the step: the end's)
         before = np.where(np.isnan(before), limit, before)
         dissipated = float(np.sum(0.5 * (limit + before) * np.abs(slip)))
-        return FrictionTerms(dofs, gradient, tangent, float(np.sum(0.5 * k_t * elastic**2)),
+        return FrictionTerms(dofs, gradient, tangent, coupling,
+                             float(np.sum(0.5 * k_t * elastic**2)), float(np.sum(potential)),
                              keys, returned, slipping, force, normal, limit, dissipated)
+
+    def potential(self, q: np.ndarray, table: ContactTable | None,
+                  history: FrictionHistory, frozen: dict | None) -> float:
+        """The incremental potential of :meth:`terms` alone (force length)."""
+        return self.terms(q, table, history, False, frozen).potential
 
 
 @dataclass(eq=False)
@@ -284,10 +330,18 @@ class FrictionPath:
 
     history: FrictionHistory
     log: list = field(default_factory=list)
+    #: the Coulomb limits of the last state evaluated with derivatives (a Newton iterate),
+    #: which the line search's trials from it hold (:meth:`FrictionSet.terms`)
+    frozen: dict = field(default_factory=dict)
 
     @classmethod
     def start(cls, q0: np.ndarray) -> FrictionPath:
         return cls(FrictionHistory(np.array(q0, dtype=float), {}, 0.0))
+
+    def hold(self, terms: FrictionTerms | None) -> None:
+        """Hold the Coulomb limits of ``terms`` (an iterate's) for the trials from it."""
+        self.frozen = ({} if terms is None else
+                       dict(zip(terms.keys, terms.limit.tolist(), strict=True)))
 
     def commit(self, q: np.ndarray, evaluation) -> None:
         terms = getattr(evaluation, "friction", None)

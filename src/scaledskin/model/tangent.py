@@ -22,23 +22,24 @@ import scipy.sparse
 from numba import njit
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-__all__ = ["BandedTangent", "LayoutCache", "TangentLayout", "add_skew", "add_terms"]
+__all__ = ["BandedTangent", "LayoutCache", "TangentLayout", "add_coupling", "add_terms"]
 
 
 @dataclass(frozen=True, eq=False)
 class BandedTangent:
-    """A matrix on the free DOFs in lower band storage: its symmetric part, and any skew
-    part beside it (friction's, :mod:`.friction`).
+    """A symmetric matrix on the free DOFs in lower band storage, and any unsymmetric
+    correction beside it (friction's, :mod:`.friction`).
 
     ``band`` (kd + 1, m); ``order`` (m,) the free-DOF index (into the model's ``free_dofs``)
-    stored at each band position, or ``None`` for the identity; ``skew`` None (a symmetric
-    matrix), or (kd + 1, m): the skew-symmetric part ``S`` stored as ``band`` is,
-    ``skew[i - j, j] = S[i, j]`` below the diagonal (``S[j, i] = -S[i, j]``).
+    stored at each band position, or ``None`` for the identity; ``coupling`` None, or
+    (2 kd + 1, m) a general band matrix ``C`` in LAPACK's ``gbsv`` layout,
+    ``coupling[kd + i - j, j] = C[i, j]``: the whole matrix is ``sym(band) + C``, and
+    ``band`` alone is what the stability tests read.
     """
 
     band: np.ndarray
     order: np.ndarray | None = None
-    skew: np.ndarray | None = None
+    coupling: np.ndarray | None = None
 
     @property
     def size(self) -> int:
@@ -52,9 +53,10 @@ class BandedTangent:
             idx = np.arange(m - d)
             dense[idx + d, idx] = self.band[d, :m - d]
             dense[idx, idx + d] = self.band[d, :m - d]
-            if self.skew is not None:
-                dense[idx + d, idx] += self.skew[d, :m - d]
-                dense[idx, idx + d] -= self.skew[d, :m - d]
+            if self.coupling is not None:
+                dense[idx + d, idx] += self.coupling[kd + d, :m - d]
+                if d:
+                    dense[idx, idx + d] += self.coupling[kd - d, d:]
         if self.order is None:
             return dense
         out = np.empty_like(dense)
@@ -176,12 +178,11 @@ def add_terms(dofs, g_e, h_e, position, gradient, band):
 
 
 @njit(cache=True, error_model="numpy")
-def add_skew(dofs, s_e, position, skew):
-    """Scatter skew-symmetric element matrices ``s_e`` (n_e, k, k) into the lower band
-    ``skew`` (kd + 1, m) of :class:`BandedTangent` (``skew[pa - pb, pb] += S[a, b]`` for
-    ``pa > pb``; the upper triangle is its negative)."""
+def add_coupling(dofs, c_e, position, coupling):
+    """Scatter general element matrices ``c_e`` (n_e, k, k) into the band ``coupling``
+    (2 kd + 1, m) of :class:`BandedTangent` (``coupling[kd + pa - pb, pb] += C[a, b]``)."""
     n_e, k = dofs.shape
-    kd = skew.shape[0] - 1
+    kd = (coupling.shape[0] - 1) // 2
     for e in range(n_e):
         for a in range(k):
             pa = position[dofs[e, a]]
@@ -189,8 +190,8 @@ def add_skew(dofs, s_e, position, skew):
                 continue
             for b in range(k):
                 pb = position[dofs[e, b]]
-                if pb < 0 or pb >= pa:
+                if pb < 0:
                     continue
-                if pa - pb > kd:
+                if abs(pa - pb) > kd:
                     raise ValueError("element coupling outside the tangent's band")
-                skew[pa - pb, pb] += s_e[e, a, b]
+                coupling[kd + pa - pb, pb] += c_e[e, a, b]

@@ -187,15 +187,15 @@ def _lowest_by_lanczos(band: np.ndarray) -> tuple[float, np.ndarray]:
 
 def solve_indefinite(matrix, rhs: np.ndarray) -> np.ndarray | None:
     """Solve with a band matrix that need not be definite, nor symmetric where it carries
-    a skew part (``matrix.skew``, friction's tangent: ``A = sym + skew``), by banded LU with
-    partial pivoting; None when it is singular."""
+    an unsymmetric coupling (``matrix.coupling``, friction's: ``A = sym(band) + C``), by
+    banded LU with partial pivoting; None when it is singular."""
     band, kd = matrix.band, matrix.band.shape[0] - 1
-    skew = getattr(matrix, "skew", None)
+    coupling = getattr(matrix, "coupling", None)
     m = band.shape[1]
-    full = np.zeros((2 * kd + 1, m))
-    full[kd:] = band if skew is None else band + skew  # full[kd + i - j, j] = A[i, j]
+    full = np.zeros((2 * kd + 1, m)) if coupling is None else np.array(coupling)
+    full[kd:] += band  # lower part: full[kd + i - j, j] = A[i, j]
     for d in range(1, kd + 1):  # upper part: full[kd - d, j + d] = A[j, j + d]
-        full[kd - d, d:] = band[d, :m - d] if skew is None else band[d, :m - d] - skew[d, :m - d]
+        full[kd - d, d:] += band[d, :m - d]
     try:
         x = scipy.linalg.solve_banded((kd, kd), full, _to_band(rhs, matrix.order),
                                       check_finite=False)

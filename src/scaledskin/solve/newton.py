@@ -126,19 +126,22 @@ def shifted_step(matrix, rhs: np.ndarray):
     return (None if factor is None else factor.solve(rhs)), lowest, mode
 
 
-def _direction(tangent, rhs: np.ndarray, scale: np.ndarray, descend: bool):
+def _direction(tangent, rhs: np.ndarray, scale: np.ndarray, descend: bool,
+               whole: bool = False):
     """Newton direction, whether it descends the energy, whether the tangent is definite.
 
     With ``descend`` and a tangent that is not positive definite (an iterate deep in a
     stiff contact, or past a bifurcation), the tangent is shifted, in scaled variables,
     just enough to be positive definite (:func:`shifted_step`): the step still lowers the
-    energy. A tangent with a skew part (friction's, which derives from no energy) is solved
-    whole by LU, and the step judged by the residual; whether its symmetric part is
-    definite is the state's stability (:mod:`scaledskin.model.friction`).
+    energy. A tangent with an unsymmetric coupling (friction's, :mod:`scaledskin.model.
+    friction`) is solved whole by LU where ``whole`` says its contacts have settled, the
+    step then judged by the residual; elsewhere its symmetric part (the Hessian of the
+    step's incremental potential, the Coulomb limits held) gives a descent.
     """
-    if getattr(tangent, "skew", None) is not None:
-        definite = linalg.cholesky(tangent) is not None
-        return linalg.solve_indefinite(tangent, rhs), False, definite
+    if whole and getattr(tangent, "coupling", None) is not None:
+        step = linalg.solve_indefinite(tangent, rhs)
+        if step is not None:
+            return step, False, linalg.cholesky(tangent) is not None
     factor = linalg.cholesky(tangent)
     if factor is not None:
         return factor.solve(rhs), True, True
@@ -198,7 +201,7 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
     tolerance = settings.residual_tolerance
     q = q0.copy()
     ev = problem.evaluate(q, True)
-    started_unstable, definite = False, None
+    started_unstable, definite, settled = False, None, None
     level, residual, _ = _measures(ev.gradient, is_free, free, scale, energy_scale, q,
                                    _NO_DIAGONAL, tolerance)
     with np.errstate(all="ignore"):
@@ -210,8 +213,11 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
                 break
             if iteration == 0 and residual <= 1e-3 * tolerance:
                 return NewtonResult(q, ev, True, 0, residual)
+            regimes = _regimes(ev)
             dq, descent, definite = _direction(ev.tangent, -ev.gradient[free], s_free,
-                                               settings.stability_check)
+                                               settings.stability_check,
+                                               regimes is not None and regimes == settled)
+            settled = regimes
             started_unstable = started_unstable or (iteration == 0 and not definite)
             if dq is None or not np.isfinite(dq).all():
                 finite = dq is not None or bool(np.isfinite(ev.tangent.band).all())
@@ -236,6 +242,15 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
 
 
 _NO_DIAGONAL = np.zeros(0)
+
+
+def _regimes(evaluation):
+    """Friction's contacts and which of them slip at an iterate (None: no friction): the
+    consistent tangent is used whole once two iterates in a row agree."""
+    terms = getattr(evaluation, "friction", None)
+    if terms is None or getattr(evaluation.tangent, "coupling", None) is None:
+        return None
+    return terms.keys, terms.slipping.tobytes()
 
 
 def _diagonal(tangent) -> np.ndarray:

@@ -38,7 +38,6 @@ import numpy as np
 from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
-from ..model.energy import energy, evaluate
 from ..model.friction import FrictionPath
 from ..model.tangent import LayoutCache
 from ..solve.interrupt import time_budget
@@ -48,11 +47,12 @@ from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import check_max_seconds, number_argument, steps_argument
 from .compression import compiled_newton, data_frame, follow_to
+from .history import friction_path, problem_callables
 from .observables import scale_contacts, work_done
 from .size import check_size
 
 __all__ = ["LOCK_STIFFENING", "BendingResult", "bend", "bending_model", "bending_problem",
-           "check_arguments", "friction_path", "scale_rotations"]
+           "check_arguments", "scale_rotations"]
 
 #: the rise of the tangent bending stiffness, over the free skin's, that marks a lock
 LOCK_STIFFENING = 10.0
@@ -77,14 +77,6 @@ def _clamps(model: Model):
     return left, right
 
 
-def friction_path(model: Model) -> FrictionPath | None:
-    """A fresh friction history for a path of ``model`` from its reference state, or None
-    for a frictionless model (:mod:`scaledskin.model.friction`)."""
-    if model.contact is None or model.contact.friction is None:
-        return None
-    return FrictionPath.start(model.q_ref)
-
-
 def bending_problem(model: Model, friction: FrictionPath | None = None) -> Problem:
     """The (freed, :func:`bending_model`) model under opposite clamp turns ``-+ t L_m / 2``
     (``t`` the mean curvature ``kappa``, 1 / length); ``friction`` the path's friction
@@ -103,16 +95,9 @@ def bending_problem(model: Model, friction: FrictionPath | None = None) -> Probl
         return q
 
     units = model.design.units
-    if friction is not None:
-        def evaluate_here(q, with_hessian=True):
-            return evaluate(model, q, with_hessian, friction.history)
-    else:
-        def evaluate_here(q, with_hessian=True):
-            return evaluate(model, q, with_hessian)
+    evaluate_here, energy_here, commit = problem_callables(model, friction)
     return Problem(
-        evaluate=evaluate_here,
-        commit=None if friction is None else friction.commit,
-        energy=lambda q: energy(model, q),
+        evaluate=evaluate_here, energy=energy_here, commit=commit,
         prescribe=prescribe, free=model.free_dofs, scale=model.dof_scale,
         energy_scale=model.energy_scale, bias=lambda q: imperfection,
         parameter_scale=1.0 / length, compiled=compiled_newton(model),
@@ -330,7 +315,7 @@ def _result(design, model, path: PathResult, to, steps, settings, crossed,
     return BendingResult(
         design=design, model=model, curvature=np.array([p.t for p in pts]),
         moment=_moments(model, gradients),
-        energy=np.array([e.energy for e in ev]),
+        energy=np.array([e.stored_energy for e in ev]),
         membrane_energy=np.array([e.membrane_energy for e in ev]),
         contact_energy=np.array([e.contact_energy for e in ev]),
         end_shortening=model.q_ref[driven] - states[:, driven],
