@@ -225,7 +225,8 @@ def frictional(inclination: float, mu: float) -> scaledskin.Design:
 
 def main_friction(cases: list[tuple[float, float]]) -> None:
     print("| inclination, mu | mu_c | engagement | friction lock (eq. 7) | lock: 10 x EI "
-          "stiffness, law / model | M halfway to the lock: law / model | states, s |")
+          "stiffness, law / model | M halfway to the lock: law / model | the run; states, "
+          "s |")
     print("|---|---|---|---|---|---|---|")
     for degrees, mu in cases:
         theta0 = math.radians(degrees)
@@ -244,8 +245,11 @@ def main_friction(cases: list[tuple[float, float]]) -> None:
             i = _at(result, k_e + 0.5 * (k_f - k_e))
             moment_cell = _pct(result.moment[i],
                                moment_law_friction(theta0, mu, result.curvature[i]))
+        reached = (f"{result.status}, kappa to {result.curvature[-1]:.4g}"
+                   if len(result.curvature) else str(result.status))
         print(f"| {degrees:g} deg, {mu:g} | {mu_c:.3f} | {k_e:.4g} | {k_f:.4g} | {lock_cell} "
-              f"| {moment_cell} | {len(result.curvature)}, {seconds:.0f} |", flush=True)
+              f"| {moment_cell} | {reached}; {len(result.curvature)}, {seconds:.0f} |",
+              flush=True)
 
 
 if __name__ == "__main__":

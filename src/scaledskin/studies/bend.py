@@ -48,7 +48,7 @@ from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import check_max_seconds, number_argument, steps_argument
 from .compression import compiled_newton, data_frame, follow_to
 from .history import friction_path, problem_callables
-from .observables import scale_contacts, work_done
+from .observables import EnergyBalance, scale_contacts, work_done
 from .size import check_size
 
 __all__ = ["LOCK_STIFFENING", "BendingResult", "bend", "bending_model", "bending_problem",
@@ -130,7 +130,7 @@ def scale_rotations(model: Model, states: np.ndarray) -> tuple[np.ndarray, np.nd
 
 
 @dataclass(frozen=True, repr=False)
-class BendingResult:
+class BendingResult(EnergyBalance):
     """One pure bending run: arrays with one entry per converged state.
 
     Attributes
@@ -257,20 +257,6 @@ class BendingResult:
         """``dM/dkappa`` over the first step, force length^2 (the free skin's)."""
         k = self.tangent_stiffness
         return float(k[0]) if len(k) else None
-
-    @property
-    def energy_balance(self) -> np.ndarray:
-        """``W - (U - U_0) - D`` at each state (force length): the work done on the skin
-        less the energy it stores and the energy friction dissipated; zero but for the
-        trapezoid rule's error in ``W`` and ``D``."""
-        if not len(self.energy):
-            return np.zeros(0)
-        return self.work - (self.energy - self.energy[0]) - self.dissipated
-
-    @property
-    def dissipated_per_cycle(self) -> float | None:
-        """The energy dissipated over the load cycle (force length; None: no cycle)."""
-        return float(self.dissipated[-1]) if self.cycle and len(self.dissipated) else None
 
     def columns(self) -> dict[str, np.ndarray]:
         """One array per quantity, one entry per converged state (``bending.csv``)."""

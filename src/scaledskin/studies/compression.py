@@ -16,7 +16,7 @@ from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
 from ..model.compiled import compiled_potential
-from ..model.energy import energy, evaluate
+from ..model.friction import FrictionPath
 from ..model.load import with_dead_load
 from ..solve.interrupt import time_budget
 from ..solve.newton import SolverSettings
@@ -25,7 +25,9 @@ from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .fast_newton import CompiledNewton
+from .history import friction_path, path_history, problem_callables
 from .observables import (
+    EnergyBalance,
     classify_mode,
     closed_gaps,
     curvature_profile,
@@ -33,6 +35,7 @@ from .observables import (
     hinge_curvatures,
     limit_crossed,
     scale_contacts,
+    work_done,
 )
 from .size import check_size
 
@@ -52,8 +55,9 @@ def compiled_newton(model: Model) -> CompiledNewton | None:
     return None if potential is None else CompiledNewton(potential)
 
 
-def compression_problem(model: Model) -> Problem:
-    """The model under displacement control of the right clamp's x (``delta_L = t``)."""
+def compression_problem(model: Model, friction: FrictionPath | None = None) -> Problem:
+    """The model under displacement control of the right clamp's x (``delta_L = t``);
+    ``friction`` the path's friction history (:func:`.history.friction_path`)."""
     x_end = model.q_ref[model.driven_dof]
     # the imperfection picks the side: past F_cr the near-straight branch bows the other way
     imperfection = np.where(np.arange(model.n_dof) % 3 == 1, model.q_ref, 0.0)
@@ -66,9 +70,9 @@ def compression_problem(model: Model) -> Problem:
         q[model.driven_dof] = x_end - t
         return q
 
+    evaluate_here, energy_here, commit = problem_callables(model, friction)
     return Problem(
-        evaluate=lambda q, with_hessian=True: evaluate(model, q, with_hessian),
-        energy=lambda q: energy(model, q),
+        evaluate=evaluate_here, energy=energy_here, commit=commit,
         prescribe=prescribe,
         free=model.free_dofs,
         scale=model.dof_scale,
@@ -89,11 +93,12 @@ def _said(design: Design, name: str):
     return lambda t: f"delta_L = {t:.4g} {units.length} (delta_L* = {t / length:.4g})"
 
 
-def force_problem(model: Model) -> tuple[Model, Problem]:
+def force_problem(model: Model, friction: bool = False) -> tuple[Model, Problem]:
     """The model under a dead compressive load ``t`` (force units) on the right clamp: its
     x is freed (its y and rotation stay clamped) and loaded through a ghost load DOF
     (:mod:`~scaledskin.model.load`), prescribed to ``t``. Returns the loaded model (one DOF
-    more) and its problem; the compiled Newton does not cover the load (Python Newton)."""
+    more) and its problem; the compiled Newton does not cover the load (Python Newton).
+    ``friction``: follow the loaded model's friction history (a frictional design)."""
     driven = model.driven_dof
     free = np.sort(np.append(model.free_dofs, driven))
     loaded = with_dead_load(model, driven, 1.0, free=free)  # V = P (x - x_ref)
@@ -111,9 +116,11 @@ def force_problem(model: Model) -> tuple[Model, Problem]:
         q[load] = t
         return q
 
+    evaluate_here, energy_here, commit = problem_callables(
+        loaded, friction_path(loaded) if friction else None)
     return loaded, Problem(
-        evaluate=lambda q, with_hessian=True: evaluate(loaded, q, with_hessian),
-        energy=lambda q: energy(loaded, q), prescribe=prescribe, free=free, scale=scale,
+        evaluate=evaluate_here, energy=energy_here, commit=commit,
+        prescribe=prescribe, free=free, scale=scale,
         energy_scale=loaded.energy_scale, bias=lambda q: imperfection,
         parameter_scale=model.design.membrane.euler_load,
         describe=_said(model.design, "F_L"))
@@ -160,7 +167,7 @@ def data_frame(columns: dict[str, np.ndarray]):
 
 
 @dataclass(frozen=True, repr=False)
-class CompressionResult:
+class CompressionResult(EnergyBalance):
     """One compression run: arrays with one entry per converged state.
 
     Attributes
@@ -189,6 +196,9 @@ class CompressionResult:
     contacts: tuple = field(repr=False)
     #: the largest axial strain ``|l / l0 - 1|`` of a membrane element at each state
     membrane_strain: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    work: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    dissipated: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    cycle: bool = False
     status: Status = Status.CONVERGED
     message: str = ""
     cuts: int = 0
@@ -230,7 +240,8 @@ class CompressionResult:
             "F_L": self.force, "F_L_star": self.force_star, "U": self.energy,
             "U_membrane": self.membrane_energy, "U_contact": self.contact_energy,
             "y_mid": self.mid_deflection, "n_contacts": self.n_contacts,
-            "membrane_strain": self.membrane_strain, "stable": self.stable,
+            "membrane_strain": self.membrane_strain, "W": self.work, "D": self.dissipated,
+            "balance": self.energy_balance, "stable": self.stable,
             "iterations": self.iterations,
         }
 
@@ -307,7 +318,8 @@ class CompressionResult:
 
 
 def _result(design, model, path: PathResult, to, steps, settings,
-            crossed=None, control: str = "displacement") -> CompressionResult:
+            crossed=None, control: str = "displacement", dissipated=None,
+            cycle: bool = False) -> CompressionResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     mid0 = model.midpoint.position(model.q_ref)[1]
@@ -322,9 +334,14 @@ def _result(design, model, path: PathResult, to, steps, settings,
         design=design, model=model,
         end_shortening=shortening,
         force=force,
-        energy=np.array([e.energy for e in ev]),
+        energy=np.array([e.stored_energy for e in ev]),
         membrane_energy=np.array([e.membrane_energy for e in ev]),
         contact_energy=np.array([e.contact_energy for e in ev]),
+        work=work_done(model, np.array([p.q for p in pts]).reshape(len(pts), model.n_dof),
+                       np.array([e.gradient for e in ev]).reshape(len(pts), model.n_dof)),
+        dissipated=(np.array(dissipated[:len(pts)]) if dissipated is not None
+                    else np.zeros(len(pts))),
+        cycle=bool(cycle),
         mid_deflection=(model.midpoint.heights(np.array([p.q for p in pts])) - mid0
                         if pts else np.zeros(0)),
         n_contacts=np.array([p.contacts for p in pts], dtype=int),
@@ -443,7 +460,7 @@ def follow_to(model: Model, problem: Problem, to: float, steps: int,
 def compress(design: Design, to: float, steps: int = 100,
              settings: SolverSettings | None = None, progress=None,
              max_seconds: float | None = None, allow_large: bool = False,
-             control: str = "displacement") -> CompressionResult:
+             control: str = "displacement", cycle: bool = False) -> CompressionResult:
     """Compress a design by end shortening (or a dead load) from 0 to ``to`` in ``steps``
     equal steps.
 
@@ -480,14 +497,17 @@ def compress(design: Design, to: float, steps: int = 100,
     with np.errstate(under="ignore"), time_budget(max_seconds):
         model = build_model(design)
         if control == "force":
-            model, problem = force_problem(model)
+            model, problem = force_problem(model, friction=True)
         else:
-            problem = compression_problem(model)
+            problem = compression_problem(model, friction_path(model))
         length = design.membrane.length
         path, crossed = follow_to(
             model, problem, to, steps, settings, progress,
-            lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}")
-    result = _result(design, model, path, to, steps, settings, crossed, control)
+            lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}",
+            cycle)
+    friction = path_history(problem)
+    result = _result(design, model, path, to, steps, settings, crossed, control,
+                     None if friction is None else friction.log, cycle)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

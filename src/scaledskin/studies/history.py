@@ -15,7 +15,7 @@ from ..model.assembly import Model
 from ..model.energy import energy, evaluate
 from ..model.friction import FrictionPath
 
-__all__ = ["friction_path", "problem_callables"]
+__all__ = ["friction_path", "path_history", "problem_callables"]
 
 
 def friction_path(model: Model) -> FrictionPath | None:
@@ -47,3 +47,10 @@ def problem_callables(model: Model, friction: FrictionPath | None):
         return energy(model, q, friction.history, friction.frozen)
 
     return evaluate_along, energy_along, friction.commit
+
+
+def path_history(problem) -> FrictionPath | None:
+    """The friction history a problem of :func:`problem_callables` commits to (None: a
+    frictionless problem)."""
+    owner = getattr(problem.commit, "__self__", None)
+    return owner if isinstance(owner, FrictionPath) else None

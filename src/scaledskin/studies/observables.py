@@ -12,7 +12,7 @@ from ..model.energy import element_coordinates
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
            "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values",
-           "work_done"]
+           "work_done", "EnergyBalance"]
 
 #: an element whose chord is below this fraction of its length is crushed: the model's
 #: validity guard, which no setting switches off (the discrete membrane has left any
@@ -175,3 +175,23 @@ def work_done(model: Model, states: np.ndarray, gradients: np.ndarray) -> np.nda
     moves = np.diff(states[:, fixed], axis=0)
     forces = 0.5 * (gradients[1:, fixed] + gradients[:-1, fixed])
     return np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", forces, moves))])
+
+
+class EnergyBalance:
+    """The energy balance of a study's result, from its per-state arrays ``work`` (done
+    on the skin, :func:`work_done`), ``energy`` (stored) and ``dissipated`` (by friction),
+    and its ``cycle`` flag."""
+
+    @property
+    def energy_balance(self) -> np.ndarray:
+        """``W - (U - U_0) - D`` at each state (force length): the work done on the skin
+        less the energy it stores and the energy friction dissipated; zero but for the
+        trapezoid rule's error in ``W`` and ``D``."""
+        if not len(self.energy):
+            return np.zeros(0)
+        return self.work - (self.energy - self.energy[0]) - self.dissipated
+
+    @property
+    def dissipated_per_cycle(self) -> float | None:
+        """The energy dissipated over the load cycle (force length; None: no cycle)."""
+        return float(self.dissipated[-1]) if self.cycle and len(self.dissipated) else None

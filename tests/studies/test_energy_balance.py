@@ -1,0 +1,52 @@
+"""The energy balance every compression and bend reports: the work done on the skin (the
+reactions at the prescribed DOFs times their moves, trapezoid rule) against the energy it
+stores and the energy friction dissipates (scaledskin.studies.observables)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import scaledskin
+from scaledskin.studies.compression import compress
+
+pytestmark = pytest.mark.unit
+
+
+def _six_scales(friction: float = 0.0):
+    return scaledskin.design_from_dict({
+        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+        "scales": [{"face": "top", "count": 6, "thickness": 2.5, "gap": 0.5,
+                    "contact_modulus": 3000.0, "friction": friction}],
+        "limits": {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}})
+
+
+def test_a_compression_cycle_gives_its_work_back_without_friction():
+    """Compressed past buckling and released: an elastic skin returns to its reference
+    state, the work done on it returns to zero and W = U - U_0 at every state, to the
+    trapezoid rule's error: the force kinks at the buckling load inside the third step,
+    where the rule is first order (1.1e-3 of the peak work measured at 20 steps); the
+    error cancels over the cycle, which the path retraces."""
+    result = compress(_six_scales(), to=1.0, steps=20, cycle=True)
+    assert result.cycle and result.end_shortening[-1] == 0.0
+    assert result.dissipated_per_cycle == 0.0
+    peak = result.work.max()
+    assert peak > 0.0
+    assert abs(result.work[-1]) < 1e-9 * peak
+    assert np.abs(result.energy_balance).max() < 2e-3 * peak
+    assert abs(result.energy[-1] - result.energy[0]) < 1e-9 * peak
+
+
+def test_friction_zero_and_no_friction_are_the_same_compression():
+    """friction = 0 is the paper's model: the same states, forces and energies as a
+    design without the key, to round-off."""
+    plain = compress(scaledskin.design_from_dict({
+        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+        "scales": [{"face": "top", "count": 6, "thickness": 2.5, "gap": 0.5,
+                    "contact_modulus": 3000.0}],
+        "limits": {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}}),
+        to=4.0, steps=20)
+    zero = compress(_six_scales(0.0), to=4.0, steps=20)
+    np.testing.assert_array_equal(zero.force, plain.force)
+    np.testing.assert_array_equal(zero.energy, plain.energy)
+    assert plain.n_contacts.max() > 0  # the path reaches contact
