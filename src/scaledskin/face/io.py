@@ -240,6 +240,14 @@ def _tables(result, directory: Path, table: str, parameter: str) -> list[Path]:
                       {"states": _states(result, result.model.n_dof), **columns})]
 
 
+def _energy_summary(result) -> dict[str, Any]:
+    """A study's energy balance in its summary: the energy a load cycle dissipated (None:
+    no cycle) and the largest residual of ``W - (U - U_0) - D`` over its states."""
+    return {"dissipated_per_cycle": result.dissipated_per_cycle,
+            "max_energy_balance": (float(np.abs(result.energy_balance).max())
+                                   if len(result.energy) else None)}
+
+
 def compression_summary(result: CompressionResult) -> dict[str, Any]:
     """The content of ``summary.json``."""
     membrane = result.design.membrane
@@ -249,9 +257,7 @@ def compression_summary(result: CompressionResult) -> dict[str, Any]:
         "study": {"kind": "compression", "to": result.requested_to, "control": result.control,
                   "steps": result.requested_steps, "cycle": result.cycle,
                   "settings": vars(result.settings)},
-        "dissipated_per_cycle": result.dissipated_per_cycle,
-        "max_energy_balance": (float(np.abs(result.energy_balance).max())
-                               if len(result.energy) else None),
+        **_energy_summary(result),
         "status": str(result.status),
         "message": result.message,
         "F_cr": result.critical_force,
@@ -378,9 +384,7 @@ def bending_summary(result: BendingResult) -> dict[str, Any]:
         "study": {"kind": "bend", "to": result.requested_to, "steps": result.requested_steps,
                   "cycle": result.cycle, "lock_stiffening": result.lock_stiffening,
                   "settings": vars(result.settings)},
-        "dissipated_per_cycle": result.dissipated_per_cycle,
-        "max_energy_balance": (float(np.abs(result.energy_balance).max())
-                               if len(result.energy) else None),
+        **_energy_summary(result),
         "status": str(result.status),
         "message": result.message,
         "converged_states": len(result.curvature),
