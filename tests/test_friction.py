@@ -175,3 +175,24 @@ def test_friction_must_be_a_finite_non_negative_number(paper_experiment, bad):
     data["scales"][0]["friction"] = bad
     with pytest.raises(scaledskin.DesignError, match="friction"):
         scaledskin.design_from_dict(data)
+
+
+def test_stability_counts_sticking_contacts_with_their_springs_and_sliding_ones_without():
+    """A frictional state is stable where the Hessian of its step's incremental potential
+    is positive definite (the module docstring). The tip pressed into the flat block has
+    no stiffness along the face without friction (the contact energy does not change as
+    it slides); sticking, the stick spring mu N / s0 holds it; sliding, the force is the
+    constant mu N and the tip is again free along the face (the coupling, which the normal
+    force's change adds, is left out of the verdict)."""
+    depth, mu = 1e-3, 0.3
+    start = FrictionHistory(_state(0.5, depth), {})
+    # X of the tip (the face's direction): its diagonal entry, sticking and sliding
+    stuck, table = _terms(_block_and_tip(mu), _state(0.5 + 2e-7, depth), start)
+    sliding, _ = _terms(_block_and_tip(mu), _state(0.5 + 1e-4, depth), start)
+    spring = mu * table.force[0] / S0
+    assert not stuck.slipping[0] and sliding.slipping[0]
+    assert stuck.tangent[0][0, 0] == pytest.approx(spring, rel=1e-9)
+    assert abs(sliding.tangent[0][0, 0]) < 1e-9 * spring
+    fs = _block_and_tip(mu)
+    _, _, grad, hess, table = fs.packed.energy_gradient_hessian(_state(0.5, depth))
+    assert abs(hess[0][0, 0]) < 1e-9 * abs(hess[0][1, 1])  # frictionless: free along X

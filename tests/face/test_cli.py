@@ -451,3 +451,24 @@ def test_bend_names_its_own_option_in_an_argument_error(tmp_path):
     result = run("bend", design, "--to-curvature", 0, "--out", tmp_path, "--quiet")
     assert result.exit_code == 2 and "--to-curvature:" in result.output
     assert not any(tmp_path.iterdir())  # nothing written before the check
+
+
+def test_a_cycle_loads_unloads_and_reports_its_dissipation(tmp_path):
+    """--cycle on bend and compress: back to the start in as many steps, the energy the
+    cycle dissipated in the closing line and the summary, the balance columns in the
+    table. The paper's frictionless experiment dissipates nothing."""
+    design = ROOT / "examples" / "paper_experiment.toml"
+    bent = run("bend", design, "--to-curvature", 0.015, "--steps", 6, "--cycle", "--out",
+               tmp_path / "bend", "--quiet")
+    assert bent.exit_code == 0, bent.output
+    assert "dissipated 0 N mm over the cycle" in bent.output
+    summary = json.loads((tmp_path / "bend" / "bending.json").read_text())
+    assert summary["study"]["cycle"] is True and summary["dissipated_per_cycle"] == 0.0
+    with open(tmp_path / "bend" / "bending.csv") as table:
+        rows = list(csv.DictReader(table))
+    assert float(rows[-1]["kappa"]) == 0.0 and {"W", "D", "balance"} <= set(rows[0])
+    pressed = run(*compress_args(STRIP, tmp_path / "compress", 1.0, 10, "--cycle"))
+    assert pressed.exit_code == 0, pressed.output
+    assert "over the cycle" in pressed.output
+    summary = json.loads((tmp_path / "compress" / "summary.json").read_text())
+    assert summary["study"]["cycle"] is True and summary["dissipated_per_cycle"] == 0.0

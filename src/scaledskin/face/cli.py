@@ -200,6 +200,10 @@ def _formats(text: str) -> tuple[str, ...]:
         _fail(f"--format: {exc}")
 
 
+_CYCLE = click.option(
+    "--cycle", is_flag=True,
+    help="load to --to and back to 0 in as many steps again: the hysteresis loop of rubbing "
+    "scales, and the energy the cycle dissipates")
 _MAX_SECONDS = click.option(
     "--max-seconds", "max_seconds", type=click.FloatRange(min=0, min_open=True), default=None,
     help="time budget: past it the study ends `interrupted`, what it reached saved")
@@ -226,9 +230,10 @@ _ALLOW_LARGE = click.option(
 @_ALLOW_LARGE
 @_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
+@_CYCLE
 def compress_command(design_file: Path, to: float, control: str, steps: int, out: Path,
                      profile_at: float | None, max_seconds: float | None, allow_large: bool,
-                     formats: str, quiet: bool) -> None:
+                     formats: str, quiet: bool, cycle: bool) -> None:
     """Compress DESIGN_FILE (TOML) by end shortening (or a dead load) from 0 to --to."""
     figures = _formats(formats)
     try:
@@ -239,12 +244,13 @@ def compress_command(design_file: Path, to: float, control: str, steps: int, out
         _fail(f"--profile-at {profile_at:g} lies outside the run (0 to --to {to:g})")
     _check(lambda: check_compression(design, to, steps, max_seconds, allow_large, control))
     _out_folder(out)
-    with tqdm(total=steps, desc="compress", unit="step", disable=quiet, leave=False) as bar:
+    total = 2 * steps if cycle else steps
+    with tqdm(total=total, desc="compress", unit="step", disable=quiet, leave=False) as bar:
         result = _run_study(
             "compression", out,
             lambda: compress(design, to=to, steps=steps, max_seconds=max_seconds,
                              allow_large=allow_large, progress=_advance(bar),
-                             control=control),
+                             control=control, cycle=cycle),
             profile_at=profile_at, formats=figures)
     f_cr, first = result.critical_force, result.first_contact_delta_L
     reached = (f"{len(result.end_shortening)} states to delta_L = "
@@ -255,6 +261,8 @@ def compress_command(design_file: Path, to: float, control: str, steps: int, out
         + (f"{f_cr:.6g}" if f_cr is not None else "not reached")
         + f"; mode {result.mode or '-'}; first contact at "
         + (f"delta_L = {first:.4g}" if first is not None else "none")
+        + (f"; dissipated {result.dissipated_per_cycle:.4g} {design.units.force} "
+           f"{design.units.length} over the cycle" if cycle else "")
         + f"; files in {out}"
     )
     for warning in result.warnings:
@@ -310,9 +318,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
               help="number of equal steps (each cut adaptively when needed)")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for bending.csv, bending.json and the figures")
-@click.option("--cycle", is_flag=True,
-              help="load to --to-curvature and unload to 0 in as many steps: the hysteresis "
-              "loop of rubbing scales and the energy it dissipates")
+@_CYCLE
 @_MAX_SECONDS
 @_ALLOW_LARGE
 @_FORMAT
