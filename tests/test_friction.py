@@ -196,3 +196,23 @@ def test_stability_counts_sticking_contacts_with_their_springs_and_sliding_ones_
     fs = _block_and_tip(mu)
     _, _, grad, hess, table = fs.packed.energy_gradient_hessian(_state(0.5, depth))
     assert abs(hess[0][0, 0]) < 1e-9 * abs(hess[0][1, 1])  # frictionless: free along X
+
+
+def test_a_lagged_step_refines_its_limits_until_the_state_agrees():
+    """A path's step holds the Coulomb limits of the last accepted state (the lagged
+    iteration): at a converged state whose normal forces give other limits, refine takes
+    them and says so (Newton goes on); once they agree, it does not."""
+    fs = _block_and_tip(0.3)
+    path = FrictionPath.start(_state(0.5, 1e-3))
+    path.solving(np.zeros(1))
+    assert path.lagged == {}  # nothing accepted yet: no limits held
+    q = _state(0.5 + 1e-4, 1e-3)
+    _, _, _, _, table = fs.packed.energy_gradient_hessian(q)
+    held = fs.terms(q, table, path.history, True, path.lagged)
+    assert held.limit[0] == 0.0 and held.coulomb[0] == pytest.approx(0.3 * table.force[0])
+    evaluation = type("Converged", (), {"friction": held})()
+    assert path.refine(evaluation)
+    assert path.lagged[held.keys[0]] == pytest.approx(0.3 * table.force[0])
+    again = fs.terms(q, table, path.history, True, path.lagged)
+    assert again.limit[0] == again.coulomb[0]
+    assert not path.refine(type("Converged", (), {"friction": again})())

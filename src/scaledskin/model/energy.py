@@ -97,7 +97,8 @@ def _add(element_set, q, position, gradient, band) -> float:
 
 
 def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True,
-             friction: FrictionHistory | None = None) -> Evaluation:
+             friction: FrictionHistory | None = None,
+             frozen: dict | None = None) -> Evaluation:
     """Energy, gradient and (optionally) the banded free-free tangent at ``q``; with a
     frictional model, ``friction`` the history of the last converged state (None: no
     friction is evaluated)."""
@@ -121,7 +122,7 @@ def evaluate(model: Model, q: np.ndarray, with_hessian: bool = True,
         u_c, table = contact.energy, contact.table
     terms, u_f, u_inc, coupling = None, 0.0, 0.0, None
     if friction is not None and contact is not None and model.contact.friction is not None:
-        terms = model.contact.friction.terms(q, table, friction, with_hessian)
+        terms = model.contact.friction.terms(q, table, friction, with_hessian, frozen)
         if len(terms.dofs):
             u_f, u_inc = terms.energy, terms.potential
             add_terms(terms.dofs, terms.gradient,

@@ -37,15 +37,25 @@ Consistent tangent and the step's Newton
     With the Coulomb limits ``mu F_n`` held, friction derives from the step's incremental
     potential (stick: ``k_t g**2 / 2``; slip: ``mu F_n (|g| - s0 / 2)``): its Hessian,
     ``k_t (grad g grad g^T + g hess g)`` in stick and ``mu F_n sign(g) hess g`` in slip, is
-    symmetric and goes into the band; Newton descends that potential with the energy line
-    search, as it does the frictionless one. The limits' dependence on the state adds the
-    *coupling* ``dF_t/d(mu F_n) grad g (mu k_n grad delta)^T`` (``g / s0`` in stick,
-    ``sign(g)`` in slip; ``k_n`` the normal law's stiffness and ``delta`` the depth along
-    the edge's inward normal; where the penetrated edge does not face the vertex,
-    :mod:`.contact`'s blend, the facing depth's gradient stands for the blended one),
-    unsymmetric. Once two iterates agree on the contacts and their regimes, Newton takes
-    the consistent tangent whole by LU (:func:`scaledskin.solve.linalg.solve_indefinite`)
-    and converges quadratically; both parts are tested against finite differences.
+    symmetric. A path (:class:`FrictionPath`) solves each step with the limits *lagged*:
+    held at the last accepted state's while Newton descends that one potential with the
+    energy line search, as it does the frictionless one; at convergence the limits the
+    state's normal forces give replace them (:meth:`FrictionPath.refine`, through
+    :attr:`scaledskin.solve.problem.Problem.refine`) and Newton goes on, until they agree
+    to :data:`LIMIT_TOLERANCE` (the lagged iteration of incremental potential contact,
+    Li et al., SIGGRAPH 2020). The accepted state satisfies Coulomb's law at its own normal
+    forces. The limits' dependence on the state adds the *coupling* ``dF_t/d(mu F_n) grad g
+    (mu k_n grad delta)^T`` (``g / s0`` in stick, ``sign(g)`` in slip; ``k_n`` the normal
+    law's stiffness, ``delta`` the depth along the edge's inward normal; where the
+    penetrated edge does not face the vertex, :mod:`.contact`'s blend, the facing depth's
+    gradient stands for the blended one), unsymmetric: with ``lagged=False`` each iterate
+    holds its own limits and, once two iterates agree on the contacts and their regimes,
+    Newton takes the consistent tangent whole by LU
+    (:func:`scaledskin.solve.linalg.solve_indefinite`). Both parts are tested against
+    finite differences. Measured on a chain of 9 imbricated scales with ``mu = 0.3``: the
+    lagged steps bend it to ``kappa = 0.145`` 1/mm in 368 states; the consistent tangent,
+    each iterate re-holding its limits, stalls at 0.072 (the merit changes from one
+    iterate to the next, and contacts whose sliding rate passes through zero chatter).
 
 Stability of a frictional state
     Friction is not conservative: there is no potential whose minimum is the state. A state
@@ -84,6 +94,11 @@ __all__ = ["STICK_SLIP", "FrictionHistory", "FrictionPath", "FrictionSet",
 #: sticks elastically until it has slipped this far, then slides (the stick spring
 #: ``k_t = mu F_n / s0``)
 STICK_SLIP = 1e-6
+#: a path's steps hold their contacts' Coulomb limits, refined at convergence
+#: (:class:`FrictionPath`); False: each iterate's own, with the consistent tangent
+LAGGED = True
+#: how closely the held limits must match the converged state's, of the largest
+LIMIT_TOLERANCE = 1e-6
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -168,6 +183,7 @@ class FrictionTerms(NamedTuple):
     normal: np.ndarray
     limit: np.ndarray
     dissipated: float
+    coulomb: np.ndarray = np.zeros(0)
 
     def history(self, q: np.ndarray, before: FrictionHistory) -> FrictionHistory:
         """The history this state leaves when it is accepted."""
@@ -272,7 +288,7 @@ class FrictionSet:
         modulus_b = p.body_modulus[body_b]
         modulus = 2.0 / (1.0 / modulus_a + 1.0 / modulus_b)
         c1, c2, reg = p.c1, p.c2, p.regularization
-        limit = mu * normal
+        limit = coulomb = mu * normal
         if frozen is not None:  # a trial: the iterate's limits; a contact it lacked, none
             limit = np.array([frozen.get(key, 0.0) for key in keys])
         reach = self.stick_slip * p.poly_length[poly_b]  # s0, length
@@ -313,7 +329,8 @@ class FrictionSet:
         dissipated = float(np.sum(0.5 * (limit + before) * np.abs(slip)))
         return FrictionTerms(dofs, gradient, tangent, coupling,
                              float(np.sum(0.5 * k_t * elastic**2)), float(np.sum(potential)),
-                             keys, returned, slipping, force, normal, limit, dissipated)
+                             keys, returned, slipping, force, normal, limit, dissipated,
+                             coulomb)
 
     def potential(self, q: np.ndarray, table: ContactTable | None,
                   history: FrictionHistory, frozen: dict | None) -> float:
@@ -326,22 +343,55 @@ class FrictionPath:
     """The friction history of one path, committed state by state: the path follower
     calls :meth:`commit` with each state it accepts (:attr:`.solve.problem.Problem.commit`),
     and every trial evaluates from :attr:`history`. ``log`` keeps each accepted state's
-    dissipated energy so far, in order."""
+    dissipated energy so far, in order. In the lagged mode (the default) each solve holds
+    the Coulomb limits of the last accepted state (:meth:`solving`), refined at
+    convergence (:meth:`refine`)."""
 
     history: FrictionHistory
     log: list = field(default_factory=list)
     #: the Coulomb limits of the last state evaluated with derivatives (a Newton iterate),
     #: which the line search's trials from it hold (:meth:`FrictionSet.terms`)
     frozen: dict = field(default_factory=dict)
+    #: lagged mode: the limits this solve holds (None: each iterate's own, :meth:`hold`)
+    lagged: dict | None = None
+    solve_key: bytes = b""
 
     @classmethod
-    def start(cls, q0: np.ndarray) -> FrictionPath:
-        return cls(FrictionHistory(np.array(q0, dtype=float), {}, 0.0))
+    def start(cls, q0: np.ndarray, lagged: bool = LAGGED) -> FrictionPath:
+        return cls(FrictionHistory(np.array(q0, dtype=float), {}, 0.0),
+                   lagged={} if lagged else None)
 
     def hold(self, terms: FrictionTerms | None) -> None:
         """Hold the Coulomb limits of ``terms`` (an iterate's) for the trials from it."""
+        if self.lagged is not None:
+            return
         self.frozen = ({} if terms is None else
                        dict(zip(terms.keys, terms.limit.tolist(), strict=True)))
+
+    def solving(self, prescribed: np.ndarray) -> None:
+        """Note the prescribed DOFs of the state evaluated: a change starts a new solve,
+        whose Coulomb limits start from the last accepted state's (lagged mode)."""
+        key = prescribed.tobytes()
+        if self.lagged is not None and key != self.solve_key:
+            self.solve_key = key
+            self.lagged = {k: limit for k, (_, limit) in self.history.anchors.items()}
+            self.frozen = self.lagged
+
+    def refine(self, evaluation) -> bool:
+        """At a converged state of the lagged potential: the Coulomb limits its normal
+        forces give; True (and held for the iterations to come) where they differ from the
+        ones it was solved with by more than :data:`LIMIT_TOLERANCE` of the largest."""
+        terms = getattr(evaluation, "friction", None)
+        if self.lagged is None or terms is None or not len(terms.keys):
+            return False
+        scale = float(np.max(terms.coulomb, initial=0.0))
+        used = np.array([self.lagged.get(k, 0.0) for k in terms.keys])
+        if not np.abs(terms.coulomb - used).max() > LIMIT_TOLERANCE * scale:
+            return False
+        self.lagged = dict(self.lagged)
+        self.lagged.update(zip(terms.keys, terms.coulomb.tolist(), strict=True))
+        self.frozen = self.lagged
+        return True
 
     def commit(self, q: np.ndarray, evaluation) -> None:
         terms = getattr(evaluation, "friction", None)

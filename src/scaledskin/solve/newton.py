@@ -229,6 +229,11 @@ def newton(problem, q0: np.ndarray, settings: SolverSettings) -> NewtonResult:
             _, _, within = _measures(ev.gradient, is_free, free, scale, energy_scale, q,
                                      _diagonal(ev.tangent), tolerance)
             if within and size <= settings.increment_tolerance:
+                if problem.refine is not None and problem.refine(ev):
+                    ev = problem.evaluate(q, True)  # the lagged data, updated here
+                    level, residual, _ = _measures(ev.gradient, is_free, free, scale,
+                                                   energy_scale, q, _NO_DIAGONAL, tolerance)
+                    continue
                 return NewtonResult(q, ev, True, iteration, residual, started_unstable,
                                     definite)
             if size > MAX_STEP:  # a near-singular tangent: keep the step physical

@@ -53,6 +53,10 @@ class Problem:
         ``commit(q, evaluation)``, called with each state the path follower accepts, in
         order: a path-dependent objective (friction, :mod:`scaledskin.model.friction`)
         steps its history there, and every later evaluation starts from it.
+    refine : callable, optional
+        ``refine(evaluation) -> bool`` at a state Newton found converged: True where the
+        objective was solved with data that state changes (friction's Coulomb limits,
+        lagged), and the iterations go on with the new data.
     """
 
     evaluate: Callable
@@ -66,6 +70,7 @@ class Problem:
     compiled: object | None = None
     describe: Callable[[float], str] | None = None
     commit: Callable | None = None
+    refine: Callable | None = None
 
     def where(self, t: float) -> str:
         """The path parameter ``t`` as messages say it (:attr:`describe`, else ``t = ...``)."""

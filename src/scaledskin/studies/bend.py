@@ -95,9 +95,9 @@ def bending_problem(model: Model, friction: FrictionPath | None = None) -> Probl
         return q
 
     units = model.design.units
-    evaluate_here, energy_here, commit = problem_callables(model, friction)
+    evaluate_here, energy_here, commit, refine = problem_callables(model, friction)
     return Problem(
-        evaluate=evaluate_here, energy=energy_here, commit=commit,
+        evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
         prescribe=prescribe, free=model.free_dofs, scale=model.dof_scale,
         energy_scale=model.energy_scale, bias=lambda q: imperfection,
         parameter_scale=1.0 / length, compiled=compiled_newton(model),

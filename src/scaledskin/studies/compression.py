@@ -70,9 +70,9 @@ def compression_problem(model: Model, friction: FrictionPath | None = None) -> P
         q[model.driven_dof] = x_end - t
         return q
 
-    evaluate_here, energy_here, commit = problem_callables(model, friction)
+    evaluate_here, energy_here, commit, refine = problem_callables(model, friction)
     return Problem(
-        evaluate=evaluate_here, energy=energy_here, commit=commit,
+        evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
         prescribe=prescribe,
         free=model.free_dofs,
         scale=model.dof_scale,
@@ -116,10 +116,10 @@ def force_problem(model: Model, friction: bool = False) -> tuple[Model, Problem]
         q[load] = t
         return q
 
-    evaluate_here, energy_here, commit = problem_callables(
+    evaluate_here, energy_here, commit, refine = problem_callables(
         loaded, friction_path(loaded) if friction else None)
     return loaded, Problem(
-        evaluate=evaluate_here, energy=energy_here, commit=commit,
+        evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
         prescribe=prescribe, free=free, scale=scale,
         energy_scale=loaded.energy_scale, bias=lambda q: imperfection,
         parameter_scale=model.design.membrane.euler_load,

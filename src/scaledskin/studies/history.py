@@ -11,6 +11,8 @@ the history. A frictionless model gets the plain potential and no commit.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..model.assembly import Model
 from ..model.energy import energy, evaluate
 from ..model.friction import FrictionPath
@@ -36,17 +38,20 @@ def problem_callables(model: Model, friction: FrictionPath | None):
         def plain_energy(q):
             return energy(model, q)
 
-        return plain_evaluate, plain_energy, None
+        return plain_evaluate, plain_energy, None, None
+
+    fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
 
     def evaluate_along(q, with_hessian=True):
-        result = evaluate(model, q, with_hessian, friction.history)
+        friction.solving(np.asarray(q)[fixed])
+        result = evaluate(model, q, with_hessian, friction.history, friction.lagged)
         friction.hold(result.friction)
         return result
 
     def energy_along(q):
         return energy(model, q, friction.history, friction.frozen)
 
-    return evaluate_along, energy_along, friction.commit
+    return evaluate_along, energy_along, friction.commit, friction.refine
 
 
 def path_history(problem) -> FrictionPath | None:
