@@ -466,17 +466,22 @@ def test_a_polygon_of_two_vertices_is_refused(top):
         ck.pack_bodies((flat,))
 
 
-def test_two_clamp_jaws_are_never_a_pair():
+def test_a_jaw_touches_only_its_own_sides_scales_and_never_another_jaw():
     """A jaw stands for its clamp's face against the end scales: the broad phase drops a
-    pair of two jaws (the bodies from ``first_jaw`` on) and keeps every pair with a scale,
-    whatever the boxes say (a strip bent near a full turn brings its clamps round to each
-    other: an imbricated chain of 17 scales 'locked' on its jaws at kappa L_m = 4.4)."""
+    pair of two jaws (the bodies from ``first_jaw`` on) and a jaw with a body on the other
+    side of mid-length, and keeps every other pair whatever the boxes say (a strip bent
+    near a full turn brings its ends round to each other: an imbricated chain of 17 scales
+    'locked' on its jaws at kappa L_m = 4.4, and its first scale met the right clamp's jaw
+    at 5.5)."""
     from scaledskin.model.contact_broad import without_jaw_pairs
 
-    pairs = np.array([[0, 1], [0, 3], [1, 2], [2, 3], [3, 4]], dtype=np.int64)
-    kept = without_jaw_pairs(pairs, 3)
-    np.testing.assert_array_equal(kept, [[0, 1], [0, 3], [1, 2], [2, 3]])
-    np.testing.assert_array_equal(without_jaw_pairs(pairs, 2**62), pairs)
+    # bodies 0, 1 left, 2 at mid-length, 3 right; jaws 4 (left) and 5 (right)
+    side = np.array([-1, -1, 0, 1, -1, 1], dtype=np.int64)
+    pairs = np.array([[0, 1], [0, 4], [0, 5], [1, 3], [2, 4], [2, 5], [3, 4], [3, 5],
+                      [4, 5]], dtype=np.int64)
+    kept = without_jaw_pairs(pairs, 4, side)
+    np.testing.assert_array_equal(kept, [[0, 1], [0, 4], [1, 3], [2, 4], [2, 5], [3, 5]])
+    np.testing.assert_array_equal(without_jaw_pairs(pairs, 2**62, side), pairs)
 
 
 def test_contact_set_knows_where_the_jaws_begin(paper_experiment):
@@ -484,3 +489,6 @@ def test_contact_set_knows_where_the_jaws_begin(paper_experiment):
     packed = ck.ContactSet.from_model(model)
     assert len(model.jaws) > 0
     assert packed.first_jaw == len(model.rigid_bodies) == packed.n_bodies - len(model.jaws)
+    # six scales: three each side of mid-length; the jaws on their clamps' sides
+    np.testing.assert_array_equal(packed.body_side[:6], [-1, -1, -1, 1, 1, 1])
+    assert sorted(packed.body_side[6:].tolist()) == [-1, 1]

@@ -30,11 +30,11 @@ __all__ = ["CompiledPotential", "compiled_potential", "potential_energy", "poten
 @njit(cache=True, error_model="numpy")
 def _contact_energy(data, q):
     (_, _, _, _, _, _, _, _, _, _, body_dofs, poly_ref, poly_nv, poly_length, body_first_poly,
-     body_modulus, law, _, first_jaw) = data
+     body_modulus, law, _, first_jaw, side) = data
     if body_dofs.shape[0] < 2:
         return 0.0
     pairs = without_jaw_pairs(candidate_pairs(
-        body_boxes(q, body_dofs, poly_ref, poly_nv, body_first_poly)), first_jaw)
+        body_boxes(q, body_dofs, poly_ref, poly_nv, body_first_poly)), first_jaw, side)
     return contact_energy_only(q, body_dofs, poly_ref, poly_nv, poly_length, body_first_poly,
                                body_modulus, pairs, law[0], law[1], law[2], law[3], law[4])
 
@@ -100,8 +100,11 @@ def compiled_potential(model) -> CompiledPotential | None:
                   else np.zeros((0, 4), dtype=np.int64))
     probe_offset = (np.array([p.offset for p in probes]) if probes else np.zeros((0, 2)))
     probe_k = np.array([p.stiffness for p in probes], dtype=float)
+    side = np.zeros(0, dtype=np.int64)
     if model.contact is not None:
         c = model.contact.packed
+        side = (c.body_side if len(c.body_side) == c.n_bodies
+                else np.zeros(c.n_bodies, dtype=np.int64))
         contact = (c.body_dofs, c.poly_ref, c.poly_nv, c.poly_length, c.body_first_poly,
                    c.body_modulus,
                    np.array([c.width, c.c1, c.c2, c.regularization, c.facing_tolerance]))
@@ -112,7 +115,7 @@ def compiled_potential(model) -> CompiledPotential | None:
     layout = model.layouts.base
     data = (beams.dofs, beams.offsets, beams.l0, beams.cos0, beams.sin0, beams.ea, beams.ei,
             probe_dofs, probe_offset, probe_k, *contact, layout.position,
-            len(model.rigid_bodies))
+            len(model.rigid_bodies), side)
 
     def evaluation(parts, gradient, band):
         u_m, u_p = float(parts[0]), float(parts[1])

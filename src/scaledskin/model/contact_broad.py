@@ -157,15 +157,18 @@ def _counting_sort(src, dst, column, n):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def without_jaw_pairs(pairs, first_jaw):
-    """``pairs`` (n_c, 2), ``i < j``, less those of two clamp jaws (both ``>= first_jaw``,
-    the jaws last among the bodies): a jaw stands for its clamp's face against the end
-    scales, and two jaws meet only when a bend brings the clamps round to each other (the
-    strip near a full turn), which no rig's clamps are modelled to do."""
+def without_jaw_pairs(pairs, first_jaw, side):
+    """``pairs`` (n_c, 2), ``i < j``, less those a clamp's jaw may not make. A jaw stands
+    for its clamp's face against the end scales of its own side (``side`` (n_b,): -1 for
+    the bodies left of mid-length, +1 right, 0 at it; the jaws, from ``first_jaw`` on, are
+    last): two jaws never touch, nor a jaw and a body on the other side. Both meet only when
+    a bend brings the strip round to a full turn, and no rig's clamps are modelled to."""
     keep = 0
     out = np.empty_like(pairs)
     for r in range(pairs.shape[0]):
-        if pairs[r, 0] < first_jaw:
-            out[keep, 0], out[keep, 1] = pairs[r, 0], pairs[r, 1]
-            keep += 1
+        i, j = pairs[r, 0], pairs[r, 1]
+        if j >= first_jaw and (i >= first_jaw or side[i] * side[j] < 0):
+            continue
+        out[keep, 0], out[keep, 1] = i, j
+        keep += 1
     return out[:keep]

@@ -52,7 +52,7 @@ force * length, gradients force (positions) and force * length (rotations).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, NamedTuple
 
 import numba
@@ -514,6 +514,15 @@ def pack_bodies(bodies: Sequence[Body]):
     return body_dofs, poly_ref, poly_nv, poly_body, poly_length, first, modulus
 
 
+def body_sides(model: Model) -> np.ndarray:
+    """(n_b,) int64: the side of mid-length each contact body's reference point lies on,
+    -1 left, +1 right, 0 within 1e-9 L_m of it (a jaw rides on its clamp's point)."""
+    length = model.design.membrane.length
+    x = np.array([b.reference_point[0] for b in model.contact_bodies], dtype=float)
+    offset = x - 0.5 * length
+    return np.where(np.abs(offset) <= 1e-9 * length, 0, np.sign(offset)).astype(np.int64)
+
+
 class ContactTable(NamedTuple):
     """Contact records as two tables, one row per penetrating vertex.
 
@@ -626,9 +635,11 @@ class ContactSet:
     c2: float
     regularization: float
     facing_tolerance: float = FACING_TOLERANCE
-    #: the first clamp jaw among the bodies (they come last): two jaws never touch
-    #: (:func:`.contact_broad.without_jaw_pairs`); the default, none
+    #: the first clamp jaw among the bodies (they come last) and each body's side of
+    #: mid-length (-1, 0, +1): a jaw touches only its own side's scales, never another
+    #: jaw (:func:`.contact_broad.without_jaw_pairs`); the defaults, no jaw
     first_jaw: int = 2**62
+    body_side: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @classmethod
     def from_model(cls, model: Model) -> ContactSet:
@@ -640,7 +651,7 @@ class ContactSet:
         return cls(*pack_bodies(model.contact_bodies), width=float(model.design.membrane.width),
                    c1=float(law.c1), c2=float(law.c2),
                    regularization=float(law.regularization),
-                   first_jaw=len(model.rigid_bodies))
+                   first_jaw=len(model.rigid_bodies), body_side=body_sides(model))
 
     @property
     def n_bodies(self) -> int:
@@ -654,7 +665,9 @@ class ContactSet:
     def pairs(self, q: np.ndarray) -> np.ndarray:
         """(n_c, 2) int64 candidate pairs of bodies at ``q`` (:func:`candidate_pairs`), two
         clamp jaws excepted."""
-        return without_jaw_pairs(candidate_pairs(self.boxes(q)), self.first_jaw)
+        side = (self.body_side if len(self.body_side) == self.n_bodies
+                else np.zeros(self.n_bodies, dtype=np.int64))
+        return without_jaw_pairs(candidate_pairs(self.boxes(q)), self.first_jaw, side)
 
     def energy(self, q: np.ndarray, pairs: np.ndarray | None = None) -> float:
         """Contact energy (force * length) over ``pairs`` (default: :meth:`pairs` at ``q``)."""
