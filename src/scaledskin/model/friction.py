@@ -248,9 +248,9 @@ class FrictionSet:
               frozen: dict | None = None) -> FrictionTerms:
         """Friction of the contacts in ``table`` at the trial state ``q``, stepped from
         ``history`` by the return mapping of the module docstring; ``frozen`` ``{key:
-        limit}`` holds the Coulomb limits of an iterate (a line search's trials, judged on
-        the incremental potential of the iterate they start from: a contact the iterate
-        lacked has no friction there)."""
+        limit}`` holds the Coulomb limits at given values (a lagged step's, or an
+        iterate's for its line search's trials): a contact it lacks has no friction there
+        (``coulomb`` still gives the state's own limits)."""
         if table is None or table.n_records == 0:
             return _empty_terms()
         p = self.packed
