@@ -2,6 +2,7 @@
 of the scale-covered-beam literature (issue 20; the derivation is ``docs/imbricated.md``).
 
     .venv/bin/python docs/tools/imbricated_validation.py [--quick] [--plate L] [--count N]
+        [--friction 15:0.1,15:0.2,45:1.0]
 
 A long strip (41 scales at a pitch of 2 mm, plates 16 mm long and 0.1 mm thick, feet of
 0.5 mm, hinges of 0.5 N mm / rad, a membrane 1 mm thick of modulus 450 MPa, so that the
@@ -13,6 +14,10 @@ of the first scale (the end of the chain where it is periodic) and of the mid-sp
 against the periodic kinematics; and the moment against the energy law. Prints a Markdown
 table; about 10 minutes on one core (``--quick``: engagement only, 1). ``--plate 6 --count
 17`` runs the shorter plates of the second table of ``docs/imbricated.md`` (2 minutes).
+
+``--friction`` runs, for each ``inclination:mu``, the chain with friction against the
+friction lock, the critical coefficient and the moment with friction's work (eqs. 5-9 of
+``docs/imbricated.md``), a few minutes a case.
 
 The last column measures the non-periodic engagement: the turn deficit of scale ``i``
 against the periodic law, ``1 - turn_i / turn``, falls geometrically from the free end
