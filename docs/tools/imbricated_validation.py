@@ -37,6 +37,7 @@ from scipy.optimize import brentq
 import scaledskin
 from scaledskin.studies.bend import bend
 
+
 def _option(name: str, default: float) -> float:
     return float(sys.argv[sys.argv.index(name) + 1]) if name in sys.argv else default
 
