@@ -99,6 +99,9 @@ STICK_SLIP = 1e-6
 LAGGED = True
 #: how closely the held limits must match the converged state's, of the largest
 LIMIT_TOLERANCE = 1e-6
+#: refinements of the held limits after which a solve lets each iterate hold its own
+#: (the consistent tangent's Newton finishes what a slowly contracting fixed point would)
+REFINES = 3
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -355,11 +358,14 @@ class FrictionPath:
     #: lagged mode: the limits this solve holds (None: each iterate's own, :meth:`hold`)
     lagged: dict | None = None
     solve_key: bytes = b""
+    #: whether solves start lagged, and the refinements this solve has made
+    lagging: bool = LAGGED
+    refines: int = 0
 
     @classmethod
     def start(cls, q0: np.ndarray, lagged: bool = LAGGED) -> FrictionPath:
         return cls(FrictionHistory(np.array(q0, dtype=float), {}, 0.0),
-                   lagged={} if lagged else None)
+                   lagged={} if lagged else None, lagging=bool(lagged))
 
     def hold(self, terms: FrictionTerms | None) -> None:
         """Hold the Coulomb limits of ``terms`` (an iterate's) for the trials from it."""
@@ -372,8 +378,8 @@ class FrictionPath:
         """Note the prescribed DOFs of the state evaluated: a change starts a new solve,
         whose Coulomb limits start from the last accepted state's (lagged mode)."""
         key = prescribed.tobytes()
-        if self.lagged is not None and key != self.solve_key:
-            self.solve_key = key
+        if self.lagging and key != self.solve_key:
+            self.solve_key, self.refines = key, 0
             self.lagged = {k: limit for k, (_, limit) in self.history.anchors.items()}
             self.frozen = self.lagged
 
@@ -388,6 +394,10 @@ class FrictionPath:
         used = np.array([self.lagged.get(k, 0.0) for k in terms.keys])
         if not np.abs(terms.coulomb - used).max() > LIMIT_TOLERANCE * scale:
             return False
+        self.refines += 1
+        if self.refines > REFINES:  # a slow fixed point (strong friction): each iterate
+            self.lagged, self.frozen = None, {}  # its own limits, the consistent tangent
+            return True
         self.lagged = dict(self.lagged)
         self.lagged.update(zip(terms.keys, terms.coulomb.tolist(), strict=True))
         self.frozen = self.lagged
