@@ -43,8 +43,10 @@ Consistent tangent and the step's Newton
     state's normal forces give replace them (:meth:`FrictionPath.refine`, through
     :attr:`scaledskin.solve.problem.Problem.refine`) and Newton goes on, until they agree
     to :data:`LIMIT_TOLERANCE` (the lagged iteration of incremental potential contact,
-    Li et al., SIGGRAPH 2020). The accepted state satisfies Coulomb's law at its own normal
-    forces. The limits' dependence on the state adds the *coupling* ``dF_t/d(mu F_n) grad g
+    Li et al., SIGGRAPH 2020). Where strong friction makes that fixed point contract
+    slowly (more than :data:`REFINES` refinements), the solve lets each iterate hold its
+    own limits and finishes with the consistent tangent below. The accepted state satisfies
+    Coulomb's law at its own normal forces. The limits' dependence on the state adds the *coupling* ``dF_t/d(mu F_n) grad g
     (mu k_n grad delta)^T`` (``g / s0`` in stick, ``sign(g)`` in slip; ``k_n`` the normal
     law's stiffness, ``delta`` the depth along the edge's inward normal; where the
     penetrated edge does not face the vertex, :mod:`.contact`'s blend, the facing depth's
