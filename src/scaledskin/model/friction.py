@@ -45,17 +45,18 @@ Consistent tangent and the step's Newton
     to :data:`LIMIT_TOLERANCE` (the lagged iteration of incremental potential contact,
     Li et al., SIGGRAPH 2020). Where strong friction makes that fixed point contract
     slowly (more than :data:`REFINES` refinements), the solve lets each iterate hold its
-    own limits and finishes with the consistent tangent below. The accepted state satisfies
-    Coulomb's law at its own normal forces. The limits' dependence on the state adds the *coupling* ``dF_t/d(mu F_n) grad g
-    (mu k_n grad delta)^T`` (``g / s0`` in stick, ``sign(g)`` in slip; ``k_n`` the normal
-    law's stiffness, ``delta`` the depth along the edge's inward normal; where the
+    own limits and finishes with the consistent tangent below. The accepted state
+    satisfies Coulomb's law at its own normal forces. The limits' dependence on the state
+    adds the *coupling* ``dF_t/d(mu F_n) grad g (mu k_n grad delta)^T`` (``g / s0`` in
+    stick, ``sign(g)`` in slip; ``k_n`` the normal law's stiffness, ``delta`` the depth
+    along the edge's inward normal; where the
     penetrated edge does not face the vertex, :mod:`.contact`'s blend, the facing depth's
     gradient stands for the blended one), unsymmetric: with ``lagged=False`` each iterate
     holds its own limits and, once two iterates agree on the contacts and their regimes,
     Newton takes the consistent tangent whole by LU
     (:func:`scaledskin.solve.linalg.solve_indefinite`). Both parts are tested against
     finite differences. Measured on a chain of 9 imbricated scales with ``mu = 0.3``: the
-    lagged steps bend it to ``kappa = 0.145`` 1/mm in 368 states; the consistent tangent,
+    lagged steps bend it to ``kappa = 0.145`` 1/mm in 344 states; the consistent tangent,
     each iterate re-holding its limits, stalls at 0.072 (the merit changes from one
     iterate to the next, and contacts whose sliding rate passes through zero chatter).
 
