@@ -216,3 +216,14 @@ def test_a_lagged_step_refines_its_limits_until_the_state_agrees():
     again = fs.terms(q, table, path.history, True, path.lagged)
     assert again.limit[0] == again.coulomb[0]
     assert not path.refine(type("Converged", (), {"friction": again})())
+
+
+def test_a_pair_rubs_with_the_smaller_coefficient():
+    """Two polygons touch with the smaller of their coefficients: a frictionless face
+    makes the contact frictionless, whatever the other's."""
+    q = _state(0.5 + 1e-4, 1e-3)
+    for mus, expected in (((0.4, 0.0), 0), ((0.0, 0.4), 0), ((0.4, 0.2), 1)):
+        fs = FrictionSet(_block_and_tip(0.4).packed, np.array(mus), S0)
+        terms, table = _terms(fs, q, FrictionHistory(_state(0.5, 1e-3), {}))
+        assert len(terms.keys) == expected
+    assert terms.limit[0] == pytest.approx(0.2 * table.force[0])  # the last: min(0.4, 0.2)

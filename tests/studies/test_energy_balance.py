@@ -37,16 +37,16 @@ def test_a_compression_cycle_gives_its_work_back_without_friction():
     assert abs(result.energy[-1] - result.energy[0]) < 1e-9 * peak
 
 
-def test_friction_zero_and_no_friction_are_the_same_compression():
-    """friction = 0 is the paper's model: the same states, forces and energies as a
-    design without the key, to round-off."""
-    plain = compress(scaledskin.design_from_dict({
-        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
-        "scales": [{"face": "top", "count": 6, "thickness": 2.5, "gap": 0.5,
-                    "contact_modulus": 3000.0}],
-        "limits": {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}}),
-        to=4.0, steps=20)
-    zero = compress(_six_scales(0.0), to=4.0, steps=20)
-    np.testing.assert_array_equal(zero.force, plain.force)
-    np.testing.assert_array_equal(zero.energy, plain.energy)
-    assert plain.n_contacts.max() > 0  # the path reaches contact
+def test_under_a_dead_load_the_work_is_the_loads_and_the_energy_the_skins():
+    """Force control: the work done on the skin is the dead load's, F_L times the clamp's
+    move (the load's ghost DOF is a level, not a move), and U is the energy the skin
+    stores, the load's potential not in it, so the balance closes as under displacement
+    control. Checked against the trapezoid of the reported force over the reported end
+    shortening, which the study's own work sum does not read."""
+    strip = scaledskin.design_from_dict({
+        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5}})
+    loaded = compress(strip, to=1.5 * strip.membrane.euler_load, steps=30, control="force")
+    independent = np.trapezoid(loaded.force, loaded.end_shortening)
+    assert loaded.work[-1] == pytest.approx(independent, rel=1e-12)
+    assert loaded.energy[-1] > 0.0 and abs(loaded.energy[0]) < 1e-12 * loaded.energy[-1]
+    assert loaded.energy[-1] == pytest.approx(loaded.work[-1], rel=2e-3)

@@ -563,9 +563,7 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
             n_contacts=arrays["n_contacts"], stable=arrays["stable"].astype(bool),
             iterations=arrays["iterations"], states=states, contacts=contacts,
             membrane_strain=arrays["membrane_strain"],
-            work=arrays["W"] if "W" in arrays else np.zeros(len(states)),
-            dissipated=arrays["D"] if "D" in arrays else np.zeros(len(states)),
-            cycle=bool(study.get("cycle", False)), status=status, message=message,
+            **_balance_arrays(arrays, study, len(states)), status=status, message=message,
             cuts=int(summary.get("step_cuts", 0)),
             bifurcations=tuple(summary.get("bifurcations_delta_L", ())),
             folds=tuple(summary.get("folds", ())),
@@ -587,6 +585,14 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
         folds=tuple(summary.get("folds", ())))
 
 
+def _balance_arrays(arrays, study, n: int) -> dict:
+    """A saved study's energy balance: ``work``, ``dissipated`` (zeros for files written
+    before they were) and ``cycle``."""
+    return {"work": arrays["W"] if "W" in arrays else np.zeros(n),
+            "dissipated": arrays["D"] if "D" in arrays else np.zeros(n),
+            "cycle": bool(study.get("cycle", False))}
+
+
 def _bending_result(design, model, summary, arrays, states, contacts, status, message,
                     settings, version) -> BendingResult:
     """A :class:`BendingResult` from its saved arrays (the scales' turns recomputed from
@@ -602,9 +608,7 @@ def _bending_result(design, model, summary, arrays, states, contacts, status, me
         n_contacts=arrays["n_contacts"], stable=arrays["stable"].astype(bool),
         iterations=arrays["iterations"], scale_rotation=turn, relative_rotation=relative,
         states=states, contacts=contacts, membrane_strain=arrays["membrane_strain"],
-        work=arrays["W"] if "W" in arrays else np.zeros(len(states)),
-        dissipated=arrays["D"] if "D" in arrays else np.zeros(len(states)),
-        cycle=bool(study.get("cycle", False)),
+        **_balance_arrays(arrays, study, len(states)),
         status=status, message=message, cuts=int(summary.get("step_cuts", 0)),
         jam=summary.get("jam"), requested_to=float(study["to"]),
         requested_steps=int(study["steps"]), lock_stiffening=float(study["lock_stiffening"]),

@@ -30,7 +30,8 @@ class Evaluation:
     ``energy`` = ``membrane_energy`` (beams and bonds) + ``contact_energy`` +
     ``probe_energy`` (the probe spring and any dead load's potential), force length, plus
     with friction its incremental potential (:mod:`.friction`: what the step's Newton
-    descends; :attr:`stored_energy` adds the stick springs' ``friction_energy`` instead);
+    descends; :attr:`stored_energy` is what the skin stores, the stick springs'
+    ``friction_energy`` included);
     ``gradient`` (n_dof,); ``tangent`` the free-free Hessian
     (:class:`~.tangent.BandedTangent`, or None; with friction's coupling beside it);
     ``contacts`` the penetrating vertices; ``friction`` the frictional terms
@@ -49,12 +50,10 @@ class Evaluation:
 
     @property
     def stored_energy(self) -> float:
-        """The energy the skin stores (force length): membrane, contact, probe and the
-        stick springs of friction; ``energy`` where there is no friction."""
-        if self.friction is None:
-            return self.energy
-        return self.membrane_energy + self.contact_energy + self.probe_energy + \
-            self.friction_energy
+        """The energy the skin stores (force length): membrane, contact and the stick
+        springs of friction; not a probe's spring nor a dead load's potential, whose work
+        the energy balance counts as done on the skin."""
+        return self.membrane_energy + self.contact_energy + self.friction_energy
 
     @property
     def n_contacts(self) -> int:
@@ -78,12 +77,13 @@ def energy(model: Model, q: np.ndarray, friction: FrictionHistory | None = None,
     and its history, friction's incremental potential added, the Coulomb limits of
     ``frozen`` held (:meth:`.friction.FrictionSet.terms`)."""
     total = sum(s.energy(q) for s in model.elements)
-    if model.contact is not None:
-        total += model.contact.energy(q)
-        if friction is not None and model.contact.friction is not None:
-            table = model.contact.terms(q, False).table
-            total += model.contact.friction.potential(q, table, friction, frozen)
-    return float(total)
+    if model.contact is None:
+        return float(total)
+    if friction is None or model.contact.friction is None:
+        return float(total + model.contact.energy(q))
+    contact = model.contact.terms(q, False)  # one contact search: energy and records
+    return float(total + contact.energy
+                 + model.contact.friction.potential(q, contact.table, friction, frozen))
 
 
 def _add(element_set, q, position, gradient, band) -> float:

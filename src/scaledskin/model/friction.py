@@ -233,8 +233,9 @@ class FrictionSet:
         return cls(packed, poly_mu, float(stick_slip))
 
     def _contacts(self, table: ContactTable):
-        """Per record: bodies A (the vertex's) and B (the edge's), their global polygons,
-        the pair's coefficient and modulus; only the records with friction."""
+        """Per record with friction: bodies A (the vertex's) and B (the edge's), their
+        global polygons, the vertex, the edge, the pair's coefficient and the record's
+        floats."""
         p = self.packed
         ints = table.ints
         into_b = ints[:, 5].astype(bool)
@@ -247,7 +248,7 @@ class FrictionSet:
         mu = np.minimum(self.poly_mu[poly_a], self.poly_mu[poly_b])
         use = mu > 0.0
         return (body_a[use], body_b[use], poly_a[use], poly_b[use], ints[use, 6],
-                ints[use, 7], mu[use], table.floats[use], use)
+                ints[use, 7], mu[use], table.floats[use])
 
     def terms(self, q: np.ndarray, table: ContactTable | None,
               history: FrictionHistory, with_hessian: bool = True,
@@ -260,7 +261,7 @@ class FrictionSet:
         if table is None or table.n_records == 0:
             return _empty_terms()
         p = self.packed
-        body_a, body_b, poly_a, poly_b, vertex, edge, mu, floats, _ = self._contacts(table)
+        body_a, body_b, poly_a, poly_b, vertex, edge, mu, floats = self._contacts(table)
         if len(mu) == 0:
             return _empty_terms()
         dofs = np.concatenate([p.body_dofs[body_a], p.body_dofs[body_b]], axis=1)
@@ -290,10 +291,6 @@ class FrictionSet:
         q6 = np.asarray(q, dtype=float)[dofs]
         g, dg, hg = offset_along(q6, v0, anchors, t0)
         normal = floats[:, 1]
-        modulus_a = p.body_modulus[body_a]
-        modulus_b = p.body_modulus[body_b]
-        modulus = 2.0 / (1.0 / modulus_a + 1.0 / modulus_b)
-        c1, c2, reg = p.c1, p.c2, p.regularization
         limit = coulomb = mu * normal
         if frozen is not None:  # a trial: the iterate's limits; a contact it lacked, none
             limit = np.array([frozen.get(key, 0.0) for key in keys])
@@ -319,10 +316,12 @@ class FrictionSet:
                 tangent[s] = (limit[s] * sign[s])[:, None, None] * hg[s]
             s = limit > 0.0  # every contact's force scales with its limit
             if s.any() and frozen is None:
-                lengths = p.poly_length[poly_b[s]]
-                k_n = np.array([_law(d, L, p.width, m, c1, c2, reg)[2]
-                                for d, L, m in zip(floats[s, 0], lengths, modulus[s],
-                                                   strict=True)])
+                # the normal law's stiffness, the pair's harmonic mean modulus (the kernel's)
+                modulus = 2.0 / (1.0 / p.body_modulus[body_a[s]]
+                                 + 1.0 / p.body_modulus[body_b[s]])
+                k_n = np.array([_law(d, L, p.width, m, p.c1, p.c2, p.regularization)[2]
+                                for d, L, m in zip(floats[s, 0], p.poly_length[poly_b[s]],
+                                                   modulus, strict=True)])
                 _, d_delta, _ = offset_along(q6[s], v0[s], e0[s], n0[s])
                 d_limit = (mu[s] * k_n)[:, None] * d_delta
                 # d force / d limit: sign(g) in slip, g / s0 in stick

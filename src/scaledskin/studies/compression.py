@@ -25,7 +25,7 @@ from ..solve.problem import Problem
 from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .fast_newton import CompiledNewton
-from .history import friction_path, path_history, problem_callables
+from .history import friction_path, problem_callables
 from .observables import (
     EnergyBalance,
     classify_mode,
@@ -93,12 +93,14 @@ def _said(design: Design, name: str):
     return lambda t: f"delta_L = {t:.4g} {units.length} (delta_L* = {t / length:.4g})"
 
 
-def force_problem(model: Model, friction: bool = False) -> tuple[Model, Problem]:
+def force_problem(model: Model,
+                  friction: FrictionPath | None = None) -> tuple[Model, Problem]:
     """The model under a dead compressive load ``t`` (force units) on the right clamp: its
     x is freed (its y and rotation stay clamped) and loaded through a ghost load DOF
     (:mod:`~scaledskin.model.load`), prescribed to ``t``. Returns the loaded model (one DOF
     more) and its problem; the compiled Newton does not cover the load (Python Newton).
-    ``friction``: follow the loaded model's friction history (a frictional design)."""
+    ``friction``: the path's friction history (:func:`.history.friction_path` of
+    ``model``; the ghost DOF carries none)."""
     driven = model.driven_dof
     free = np.sort(np.append(model.free_dofs, driven))
     loaded = with_dead_load(model, driven, 1.0, free=free)  # V = P (x - x_ref)
@@ -116,8 +118,7 @@ def force_problem(model: Model, friction: bool = False) -> tuple[Model, Problem]
         q[load] = t
         return q
 
-    evaluate_here, energy_here, commit, refine = problem_callables(
-        loaded, friction_path(loaded) if friction else None)
+    evaluate_here, energy_here, commit, refine = problem_callables(loaded, friction)
     return loaded, Problem(
         evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
         prescribe=prescribe, free=free, scale=scale,
@@ -496,16 +497,16 @@ def compress(design: Design, to: float, steps: int = 100,
     # gradual underflow to zero is never an error here
     with np.errstate(under="ignore"), time_budget(max_seconds):
         model = build_model(design)
+        friction = friction_path(model)
         if control == "force":
-            model, problem = force_problem(model, friction=True)
+            model, problem = force_problem(model, friction)
         else:
-            problem = compression_problem(model, friction_path(model))
+            problem = compression_problem(model, friction)
         length = design.membrane.length
         path, crossed = follow_to(
             model, problem, to, steps, settings, progress,
             lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}",
             cycle)
-    friction = path_history(problem)
     result = _result(design, model, path, to, steps, settings, crossed, control,
                      None if friction is None else friction.log, cycle)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:

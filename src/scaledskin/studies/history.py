@@ -17,7 +17,7 @@ from ..model.assembly import Model
 from ..model.energy import energy, evaluate
 from ..model.friction import FrictionPath
 
-__all__ = ["friction_path", "path_history", "problem_callables"]
+__all__ = ["friction_path", "problem_callables"]
 
 
 def friction_path(model: Model) -> FrictionPath | None:
@@ -29,8 +29,9 @@ def friction_path(model: Model) -> FrictionPath | None:
 
 
 def problem_callables(model: Model, friction: FrictionPath | None):
-    """``(evaluate, energy, commit)`` for a :class:`~scaledskin.solve.problem.Problem` of
-    ``model`` along the history ``friction`` (None: frictionless, ``commit`` None)."""
+    """``(evaluate, energy, commit, refine)`` for a :class:`~scaledskin.solve.problem.
+    Problem` of ``model`` along the history ``friction`` (None: frictionless, ``commit``
+    and ``refine`` None)."""
     if friction is None:
         def plain_evaluate(q, with_hessian=True):
             return evaluate(model, q, with_hessian)
@@ -53,9 +54,3 @@ def problem_callables(model: Model, friction: FrictionPath | None):
 
     return evaluate_along, energy_along, friction.commit, friction.refine
 
-
-def path_history(problem) -> FrictionPath | None:
-    """The friction history a problem of :func:`problem_callables` commits to (None: a
-    frictionless problem)."""
-    owner = getattr(problem.commit, "__self__", None)
-    return owner if isinstance(owner, FrictionPath) else None

@@ -6,6 +6,7 @@ Pure functions of a model and a state vector; the studies and the reports call t
 from __future__ import annotations
 
 import numpy as np
+from scipy.integrate import cumulative_trapezoid
 
 from ..model.assembly import Model
 from ..model.energy import element_coordinates
@@ -166,15 +167,23 @@ def hinge_curvatures(model: Model, q: np.ndarray) -> dict[str, np.ndarray]:
 
 def work_done(model: Model, states: np.ndarray, gradients: np.ndarray) -> np.ndarray:
     """The work done on the skin from the first state to each (force length, (k,)): the
-    reactions at the prescribed DOFs (the gradient there) times their moves, summed step
-    by step by the trapezoid rule. With the stored energy ``U`` and the dissipated ``D``,
-    ``W = U - U_0 + D`` is the energy balance (second order in the step)."""
+    reactions at the prescribed DOFs (the gradient there) times their moves, and a dead
+    load's force ``-c q[load]`` times its target's move (:mod:`..model.load`; its ghost
+    load DOF is a level, not a move), each summed by the trapezoid rule. With the energy
+    the skin stores ``U`` and the dissipated ``D``, ``W = U - U_0 + D`` is the energy
+    balance (second order in the step)."""
     if not len(states):
         return np.zeros(0)
-    fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
-    moves = np.diff(states[:, fixed], axis=0)
-    forces = 0.5 * (gradients[1:, fixed] + gradients[:-1, fixed])
-    return np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", forces, moves))])
+    loads = [s for s in model.elements if s.kind == "load"]
+    ghosts = np.concatenate([s.dofs[:, 0] for s in loads]) if loads else np.zeros(0, int)
+    fixed = np.setdiff1d(np.setdiff1d(np.arange(model.n_dof), model.free_dofs), ghosts)
+    work = cumulative_trapezoid(gradients[:, fixed], states[:, fixed], axis=0,
+                                initial=0.0).sum(axis=1)
+    for load in loads:
+        for (ghost, target), c in zip(load.dofs, load.coefficient, strict=True):
+            work += cumulative_trapezoid(-c * states[:, ghost], states[:, target],
+                                         initial=0.0)
+    return work
 
 
 class EnergyBalance:
