@@ -103,8 +103,7 @@ def compiled_potential(model) -> CompiledPotential | None:
     side = np.zeros(0, dtype=np.int64)
     if model.contact is not None:
         c = model.contact.packed
-        side = (c.body_side if len(c.body_side) == c.n_bodies
-                else np.zeros(c.n_bodies, dtype=np.int64))
+        side = c.sides
         contact = (c.body_dofs, c.poly_ref, c.poly_nv, c.poly_length, c.body_first_poly,
                    c.body_modulus,
                    np.array([c.width, c.c1, c.c2, c.regularization, c.facing_tolerance]))

@@ -657,6 +657,13 @@ class ContactSet:
     def n_bodies(self) -> int:
         return len(self.body_dofs)
 
+    @property
+    def sides(self) -> np.ndarray:
+        """(n_b,) int64 :attr:`body_side`, all 0 (no side) for a set packed without it."""
+        if len(self.body_side) == self.n_bodies:
+            return self.body_side
+        return np.zeros(self.n_bodies, dtype=np.int64)
+
     def boxes(self, q: np.ndarray) -> np.ndarray:
         """(n_b, 4) current boxes of the bodies (:func:`body_boxes`), length."""
         return body_boxes(np.ascontiguousarray(q, dtype=np.float64), self.body_dofs,
@@ -665,9 +672,7 @@ class ContactSet:
     def pairs(self, q: np.ndarray) -> np.ndarray:
         """(n_c, 2) int64 candidate pairs of bodies at ``q`` (:func:`candidate_pairs`), two
         clamp jaws excepted."""
-        side = (self.body_side if len(self.body_side) == self.n_bodies
-                else np.zeros(self.n_bodies, dtype=np.int64))
-        return without_jaw_pairs(candidate_pairs(self.boxes(q)), self.first_jaw, side)
+        return without_jaw_pairs(candidate_pairs(self.boxes(q)), self.first_jaw, self.sides)
 
     def energy(self, q: np.ndarray, pairs: np.ndarray | None = None) -> float:
         """Contact energy (force * length) over ``pairs`` (default: :meth:`pairs` at ``q``)."""
