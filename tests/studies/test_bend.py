@@ -175,7 +175,7 @@ def test_rubbing_scales_make_a_hysteresis_loop_and_dissipate():
     along the next plate, against friction both ways, so the loading moment stands above
     the unloading one at the same curvature, the cycle dissipates energy and the work done
     on the skin is not given back. The balance W = U - U_0 + D closes to the trapezoid
-    rule's error (measured 2.9e-6 of the work done in loading with friction, 2.7e-7
+    rule's error (measured 1.3e-6 of the work done in loading with friction, 2.7e-7
     without)."""
     rubbing = bend(imbricated_chain(0.2), to=0.1, steps=20, cycle=True)
     plain = bend(imbricated_chain(0.0), to=0.1, steps=20, cycle=True)
