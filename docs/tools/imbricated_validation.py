@@ -2,7 +2,7 @@
 of the scale-covered-beam literature (issue 20; the derivation is ``docs/imbricated.md``).
 
     .venv/bin/python docs/tools/imbricated_validation.py [--quick] [--plate L] [--count N]
-        [--friction 15:0.1,15:0.2,45:1.0]
+        [--friction 15:0.1,15:0.2,45:1.0] [--periodic]
 
 A long strip (41 scales at a pitch of 2 mm, plates 16 mm long and 0.1 mm thick, feet of
 0.5 mm, hinges of 0.5 N mm / rad, a membrane 1 mm thick of modulus 450 MPa, so that the
@@ -19,6 +19,11 @@ table; about 10 minutes on one core (``--quick``: engagement only, 1). ``--plate
 friction lock, the critical coefficient and the moment with friction's work (eqs. 5-9 of
 ``docs/imbricated.md``), a few minutes a case.
 
+``--periodic`` bends the periodic cell of the same chain instead (``bend(...,
+periodic=True)``: one pitch, the next scale its image), the endless chain the closed forms
+are written for, and prints its table against them (with ``--friction``, the friction
+table for the cell); seconds a case.
+
 The last column measures the non-periodic engagement: the turn deficit of scale ``i``
 against the periodic law, ``1 - turn_i / turn``, falls geometrically from the free end
 (the last scale) toward the first; its ratio from one scale to the next is fitted over the
@@ -27,15 +32,15 @@ scales whose deficit lies between 2 % and 100 % at a quarter of the way to the l
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
 
 import numpy as np
-from scipy.optimize import brentq
-
 import scaledskin
 from scaledskin.studies.bend import bend
+from scaledskin.validation.imbricated import ImbricatedChain
 
 
 def _option(name: str, default: float) -> float:
@@ -62,46 +67,20 @@ def design(inclination: float) -> scaledskin.Design:
         "limits": {"membrane_strain": math.inf, "bond_stress_star": math.inf}})
 
 
-def gap(theta: float, kappa: float) -> float:
-    """How far the tip of one plate stands off the next (docs/imbricated.md, eq. 1)."""
-    psi, radius = kappa * PITCH, 1.0 / kappa - TM / 2.0
-    return (radius * (math.sin(psi) * math.sin(theta) + (1.0 - math.cos(psi)) * math.cos(theta))
-            - PLATE * math.sin(psi) - T)
+REF = ImbricatedChain(PITCH, PLATE, T, TM, EI, K)
+gap, engagement, lock, inclination_at = REF.gap, REF.engagement, REF.lock, REF.inclination
 
 
-def engagement(theta0: float) -> float:
-    return brentq(lambda k: gap(theta0, k), 1e-5, 1.0 / (PLATE + TM))
+def moment_law(theta0: float, kappa: float) -> float:
+    """The energy law of the moment (eq. 4)."""
+    return REF.moment(theta0, kappa)
 
 
-def lock() -> float:
-    """The kinematic lock (eq. 3): the largest gap over theta vanishes."""
-    def largest(kappa):
-        psi, radius = kappa * PITCH, 1.0 / kappa - TM / 2.0
-        return 2.0 * math.sin(psi / 2.0) * (radius - PLATE * math.cos(psi / 2.0)) - T
-    return brentq(largest, 1e-4, 1.0 / (PLATE * 0.5 + TM))
-
-
-def inclination_at(theta0: float, kappa: float) -> float:
-    """theta(kappa) after engagement (eq. 2)."""
-    return brentq(lambda x: gap(x, kappa), theta0, math.pi / 2 - kappa * PITCH / 2)
-
-
-def moment_law(theta0: float, kappa: float, h: float = 1e-7) -> float:
-    """The energy law M = E I kappa + (K / p) (theta - theta0) dtheta/dkappa (eq. 4)."""
-    theta = inclination_at(theta0, kappa)
-    slope = (inclination_at(theta0, kappa + h) - theta) / h
-    return EI * kappa + K / PITCH * (theta - theta0) * slope
-
-
-def stiffened(theta0: float, ratio: float = 10.0, h: float = 1e-8) -> float:
-    """Where the energy law's tangent stiffness reaches ``ratio`` times the free skin's
-    ``E I``: the closed form of the model's locking curvature, which uses that criterion
+def stiffened(theta0: float) -> float:
+    """Where the energy law's tangent stiffness reaches ten times the free skin's ``E I``:
+    the closed form of the model's locking curvature, which uses that criterion
     (:attr:`scaledskin.BendingResult.locking_curvature`)."""
-    def excess(kappa):
-        slope = (moment_law(theta0, kappa + h) - moment_law(theta0, kappa - h)) / (2 * h)
-        return slope - ratio * EI
-    k_e, k_l = engagement(theta0), lock()
-    return brentq(excess, k_e + 0.01 * (k_l - k_e), k_l * (1 - 1e-4))
+    return REF.stiffened(theta0)
 
 
 def _at(result, kappa):
@@ -169,57 +148,17 @@ def main(quick: bool) -> None:
 # (docs/imbricated.md, "Friction": the tip sliding on the next plate against mu N)
 
 
-def _arms(theta: float, kappa: float) -> tuple[float, float]:
-    """``(dg/dtheta, ds/dtheta)``: how a common lift of the scales opens the gap and slides
-    the contact point along the next plate (eqs. 5, 6)."""
-    psi, radius = kappa * PITCH, 1.0 / kappa - TM / 2.0
-    return (radius * (math.sin(psi) * math.cos(theta) - (1 - math.cos(psi)) * math.sin(theta)),
-            radius * (math.sin(psi) * math.sin(theta) + (1 - math.cos(psi)) * math.cos(theta)))
+critical_friction, friction_lock = REF.critical_friction, REF.friction_lock
 
 
-def critical_friction(theta0: float) -> float:
-    """``mu_c``: above it the skin locks at engagement (eq. 8)."""
-    g_theta, s_theta = _arms(theta0, engagement(theta0))
-    return g_theta / s_theta
+def moment_law_friction(theta0: float, mu: float, kappa: float) -> float:
+    """The moment of the energy law with the work of friction (eq. 9)."""
+    return REF.moment(theta0, kappa, mu)
 
 
-def friction_lock(theta0: float, mu: float) -> float:
-    """Where the tip's normal force runs away, ``dg/dtheta = mu ds/dtheta`` (eq. 7); the
-    engagement above ``mu_c``."""
-    k_e = engagement(theta0)
-    if mu >= critical_friction(theta0):
-        return k_e
-
-    def margin(kappa):
-        g_theta, s_theta = _arms(inclination_at(theta0, kappa), kappa)
-        return g_theta - mu * s_theta
-    return brentq(margin, k_e * (1 + 1e-9), lock() * (1 - 1e-9))
-
-
-def moment_law_friction(theta0: float, mu: float, kappa: float, h: float = 1e-7) -> float:
-    """The moment of the energy law with the work of friction (eq. 9): ``M = E I kappa +
-    (K / p) (theta - theta0) theta' + (mu / p) N s'``, ``N = K (theta - theta0) /
-    (dg/dtheta - mu ds/dtheta)``, ``s = l cos(psi) - dg/dtheta`` the contact point on the
-    next plate."""
-    def slide(k):
-        return PLATE * math.cos(k * PITCH) - _arms(inclination_at(theta0, k), k)[0]
-    theta = inclination_at(theta0, kappa)
-    slope = (inclination_at(theta0, kappa + h) - theta) / h
-    g_theta, s_theta = _arms(theta, kappa)
-    normal = K * (theta - theta0) / (g_theta - mu * s_theta)
-    return (EI * kappa + K / PITCH * (theta - theta0) * slope
-            + mu / PITCH * normal * (slide(kappa + h) - slide(kappa)) / h)
-
-
-def stiffened_friction(theta0: float, mu: float, ratio: float = 10.0,
-                       h: float = 1e-8) -> float:
-    """Where the frictional law's tangent stiffness reaches ``ratio`` times ``E I``."""
-    def excess(kappa):
-        slope = (moment_law_friction(theta0, mu, kappa + h)
-                 - moment_law_friction(theta0, mu, kappa - h)) / (2 * h)
-        return slope - ratio * EI
-    k_e, k_f = engagement(theta0), friction_lock(theta0, mu)
-    return brentq(excess, k_e + 0.01 * (k_f - k_e), k_f * (1 - 1e-5))
+def stiffened_friction(theta0: float, mu: float) -> float:
+    """Where the frictional law's tangent stiffness reaches ten times ``E I``."""
+    return REF.stiffened(theta0, mu)
 
 
 def frictional(inclination: float, mu: float) -> scaledskin.Design:
@@ -258,9 +197,105 @@ def main_friction(cases: list[tuple[float, float]]) -> None:
               flush=True)
 
 
+# --------------------------------------------------------------------------- periodic
+# (the periodic cell: one pitch of the endless chain, bend(..., periodic=True))
+
+
+def normal_law(theta0: float, mu: float, kappa: float) -> float:
+    """The tip's normal force of the endless chain, ``N = K (theta - theta0) / (dg/dtheta
+    - mu ds/dtheta)`` (docs/imbricated.md, eq. 7's line)."""
+    theta = inclination_at(theta0, kappa)
+    g_theta, s_theta = REF.arms(theta, kappa)
+    return K * (theta - theta0) / (g_theta - mu * s_theta)
+
+
+def _tip_gap(result, q) -> float:
+    """The tip of the cell's plate (its underside's end, vertex 2) from the next cell's
+    plate's top face (vertices 3 to 4), along that face's outward normal, length."""
+    contact = result.model.contact
+    packed, qa = contact.packed, contact.image.augment(q)
+
+    def vertex(body, k):
+        x, y, th = qa[packed.body_dofs[body]]
+        v = packed.poly_ref[packed.body_first_poly[body], k]
+        c, s = math.cos(th), math.sin(th)
+        return np.array([x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]])
+    a, b = vertex(1, 3), vertex(1, 4)
+    edge = (b - a) / np.linalg.norm(b - a)
+    outward = np.array([edge[1], -edge[0]])  # the polygon is counter-clockwise
+    return float(np.dot(vertex(0, 2) - a, outward))
+
+
+def _engagement(result) -> float:
+    """Where the tip meets the next plate: the tip's gap over the last two states without
+    contact, extrapolated to zero (once the tip touches, it rides on the plate and the gap
+    stays near zero, so the states after the onset do not bracket a root)."""
+    onset = int(np.flatnonzero(result.n_scale_contacts > 0)[0])
+    g0, g1 = (_tip_gap(result, result.states[i]) for i in (onset - 2, onset - 1))
+    k0, k1 = result.curvature[onset - 2], result.curvature[onset - 1]
+    return float(k1 + (k1 - k0) * g1 / (g0 - g1))
+
+
+def _normals(result) -> np.ndarray:
+    return np.array([sum(c.record.force for c in contacts) for contacts in result.contacts])
+
+
+def main_periodic(cases: list[tuple[float, float]]) -> None:
+    print("| inclination, mu | engagement: law / model | lock at 10 x EI: law / model | "
+          "lock at 100 x EI: law / model | eq. 3 or 7 lock / model at 100 x EI (mu_c) | turn "
+          "at 1/4, 3/4 of the way | M at 1/4, 3/4: law / model (friction's share) | N at 1/2, "
+          "9/10 | the run; states, s |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for degrees, mu in cases:
+        theta0 = math.radians(degrees)
+        k_e, k_f, mu_c = engagement(theta0), friction_lock(theta0, mu), critical_friction(theta0)
+        started = time.perf_counter()
+        result = bend(frictional(degrees, mu) if mu else design(degrees), to=1.04 * lock(),
+                      steps=200, periodic=True)
+        seconds = time.perf_counter() - started
+        found = result.locking_curvature
+        stiff = dataclasses.replace(result, lock_stiffening=100.0).locking_curvature
+        row = [f"{degrees:g} deg, {mu:g}", _pct(_engagement(result), k_e)]
+        immediate = mu >= mu_c
+        if immediate:
+            row.append(f"{k_e:.4g} (engagement) / {found:.5g} ({found / k_e - 1:+.2%})"
+                       if found else "immediate / none")
+            row.append(f"{k_e:.4g} (engagement) / {stiff:.5g} ({stiff / k_e - 1:+.2%})"
+                       if stiff else "immediate / none")
+            row.append(f"immediate ({mu_c:.3g})")
+            row += ["-"] * 3
+        else:
+            row.append(_pct(found, REF.stiffened(theta0, mu)) if found else "none")
+            row.append(_pct(stiff, REF.stiffened(theta0, mu, ratio=100.0)) if stiff else "none")
+            row.append(f"{_pct(stiff, k_f)} ({mu_c:.3g})" if stiff else f"{k_f:.4g}")
+            turns, moments, normals = [], [], []
+            normal = _normals(result)
+            for frac in (0.25, 0.75):
+                i = _at(result, k_e + frac * (k_f - k_e))
+                kappa = result.curvature[i]
+                turns.append(_pct(result.relative_rotation[i, 0],
+                                  inclination_at(theta0, kappa) - theta0))
+                law = REF.moment(theta0, kappa, mu)
+                share = (law - REF.moment(theta0, kappa)) / law
+                moments.append(_pct(result.moment[i], law)
+                               + (f" ({share:.1%})" if mu else ""))
+            for frac in (0.5, 0.9):
+                i = _at(result, k_e + frac * (k_f - k_e))
+                normals.append(_pct(normal[i], normal_law(theta0, mu, result.curvature[i])))
+            row += ["; ".join(turns), "; ".join(moments), "; ".join(normals)]
+        row.append(f"{result.status}, kappa to {result.curvature[-1]:.4g}; "
+                   f"{len(result.curvature)}, {seconds:.1f}")
+        print("| " + " | ".join(row) + " |", flush=True)
+
+
 if __name__ == "__main__":
+    cases = None
     if "--friction" in sys.argv:  # e.g. --friction 15:0.1,15:0.2,45:1.0
         spec = sys.argv[sys.argv.index("--friction") + 1]
-        main_friction([tuple(float(x) for x in case.split(":")) for case in spec.split(",")])
+        cases = [tuple(float(x) for x in case.split(":")) for case in spec.split(",")]
+    if "--periodic" in sys.argv:
+        main_periodic(cases or [(10.0, 0.0), (15.0, 0.0), (20.0, 0.0)])
+    elif cases:
+        main_friction(cases)
     else:
         main("--quick" in sys.argv)

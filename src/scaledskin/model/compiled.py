@@ -87,13 +87,16 @@ class CompiledPotential:
 
 
 def compiled_potential(model) -> CompiledPotential | None:
-    """The compiled potential of ``model``; None for sets it does not cover (bonds)."""
+    """The compiled potential of ``model``; None for sets it does not cover (bonds, a
+    periodic cell's images)."""
     from .energy import Evaluation  # here: energy imports this module's users
     from .tangent import BandedTangent
 
     kinds = [s.kind for s in model.elements]
     if any(k not in ("beam", "probe") for k in kinds):
         return None
+    if model.contact is not None and model.contact.image is not None:
+        return None  # a periodic cell's images are not DOFs of the compiled potential
     beams = model.beams
     probes = [s for s in model.elements if s.kind == "probe"]
     probe_dofs = (np.concatenate([p.dofs for p in probes]) if probes

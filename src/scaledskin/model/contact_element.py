@@ -19,6 +19,7 @@ import numpy as np
 
 from .contact_kernel import ContactSet, ContactTable
 from .friction import FrictionSet
+from .periodic import PeriodicImage
 
 __all__ = ["ContactElements", "ContactTerms"]
 
@@ -38,11 +39,14 @@ class ContactTerms(NamedTuple):
 class ContactElements:
     """The contact of a model's rigid bodies and clamp jaws (``packed``: the kernel's
     arrays and law; ``friction``: Coulomb friction at its points, None where every scale
-    is frictionless, :mod:`.friction`)."""
+    is frictionless, :mod:`.friction`; ``image``: a periodic cell's images of its bodies,
+    packed after them, whose poses follow from the cell's DOFs, :mod:`.periodic`; their
+    pairs' terms come back on the cell's DOFs, 12 columns a pair instead of 6)."""
 
     packed: ContactSet
     kind: str = "contact"
     friction: FrictionSet | None = None
+    image: PeriodicImage | None = None
 
     @classmethod
     def from_model(cls, model) -> ContactElements:
@@ -51,12 +55,17 @@ class ContactElements:
 
     def energy(self, q: np.ndarray) -> float:
         """Contact energy at ``q``, force length (no derivatives)."""
-        return float(self.packed.energy(q))
+        return float(self.packed.energy(q if self.image is None else self.image.augment(q)))
 
     def terms(self, q: np.ndarray, with_hessian: bool = True) -> ContactTerms:
         """Energy, derivatives and records of the touching pairs at ``q``."""
-        u, dofs, gradient, hessian, table = self.packed.energy_gradient_hessian(q)
+        at = q if self.image is None else self.image.augment(q)
+        u, dofs, gradient, hessian, table = self.packed.energy_gradient_hessian(at)
         touching = np.unique(table.ints[:, 0])  # the pairs with a penetrating vertex
         if len(touching) < len(dofs):
             dofs, gradient, hessian = dofs[touching], gradient[touching], hessian[touching]
+        if self.image is not None:
+            dofs, gradient, hessian, _ = self.image.pull_back(q, dofs, gradient, hessian)
+            if hessian is None:
+                hessian = np.zeros((len(dofs), 12, 12))
         return ContactTerms(float(u), dofs, gradient, hessian, table)

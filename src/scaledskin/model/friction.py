@@ -89,6 +89,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .contact_kernel import ContactSet, ContactTable, _law
+from .periodic import PeriodicImage
 
 __all__ = ["STICK_SLIP", "FrictionHistory", "FrictionPath", "FrictionSet",
            "FrictionTerms", "offset_along"]
@@ -210,11 +211,14 @@ def _empty_terms() -> FrictionTerms:
 class FrictionSet:
     """Coulomb friction on a model's contact: the packed bodies (``packed``), each
     polygon's coefficient ``poly_mu`` (n_p,) and the pre-sliding slip ``stick_slip`` (in
-    units of the penetrated scale's length)."""
+    units of the penetrated scale's length); ``image`` a periodic cell's images of its
+    bodies (:mod:`.periodic`): the anchors of a contact on an image are in the image's
+    frame, and the terms come back on the cell's DOFs (12 columns a contact)."""
 
     packed: ContactSet
     poly_mu: np.ndarray
     stick_slip: float = STICK_SLIP
+    image: PeriodicImage | None = None
 
     @classmethod
     def from_model(cls, model, packed: ContactSet,
@@ -275,7 +279,10 @@ class FrictionSet:
                          vertex.tolist(), edge.tolist(), strict=True))
         anchors = np.empty((len(keys), 2))
         before = np.full(len(keys), np.nan)  # the Coulomb limit at the last state
+        q_cell = q
         q_then = history.q
+        if self.image is not None:  # the images' poses, from the cell's DOFs
+            q, q_then = self.image.augment(q), self.image.augment(q_then)
         fresh = []
         for i, key in enumerate(keys):
             found = history.anchors.get(key)
@@ -332,6 +339,13 @@ class FrictionSet:
         # that began in the step: the end's)
         before = np.where(np.isnan(before), limit, before)
         dissipated = float(np.sum(0.5 * (limit + before) * np.abs(slip)))
+        if self.image is not None:
+            dofs, gradient, tangent, coupling = self.image.pull_back(
+                q_cell, dofs, gradient, tangent if with_hessian else None,
+                coupling if with_hessian else None)
+            width = dofs.shape[1]
+            tangent = tangent if tangent is not None else np.zeros((len(g), width, width))
+            coupling = coupling if coupling is not None else np.zeros((len(g), width, width))
         return FrictionTerms(dofs, gradient, tangent, coupling,
                              float(np.sum(0.5 * k_t * elastic**2)), float(np.sum(potential)),
                              keys, returned, slipping, force, normal, limit, dissipated,

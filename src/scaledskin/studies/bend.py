@@ -20,6 +20,14 @@ Moment: ``M = (dU/d theta_R - dU/d theta_L) / 2``, the mean of the two clamps' r
 in the sense of their turns, so that ``dU / d kappa = M L_m`` (``M`` the work conjugate of
 ``kappa``); positive where the strip resists the bending. Force times length.
 
+Periodic: ``bend(design, to, steps, periodic=True)`` bends the endless chain of which the
+design is a stretch instead (every scale group repeating at one pitch ``p``): one pitch of
+it, its right end's position free and the next pitch's scales its images
+(:mod:`scaledskin.model.cell`, :mod:`scaledskin.model.periodic`), turned by ``-+ kappa p /
+2`` at its ends. Its scales have no free end, so they turn as the periodic laws of the
+scale-covered-beam literature have them (``docs/imbricated.md``); ``M`` is the chain's
+moment, and the energies are per pitch.
+
 Locking: the tangent bending stiffness ``dM/dkappa`` between two states; a design *locks*
 in the first step where it exceeds ``lock_stiffening`` times its value over the first step
 (the bending stiffness of the free skin: the membrane with rigid bonded segments), located
@@ -38,6 +46,7 @@ import numpy as np
 from .._version import __version__
 from ..design import Design
 from ..model.assembly import Model, build_model
+from ..model.cell import cell_design, cell_model, chain_pitch
 from ..model.friction import FrictionPath
 from ..model.tangent import LayoutCache
 from ..solve.interrupt import time_budget
@@ -51,8 +60,8 @@ from .history import friction_path, problem_callables
 from .observables import EnergyBalance, scale_contacts, work_done
 from .size import check_size
 
-__all__ = ["LOCK_STIFFENING", "BendingResult", "bend", "bending_model", "bending_problem",
-           "check_arguments", "scale_rotations"]
+__all__ = ["LOCK_STIFFENING", "MAX_CELL_TURN", "BendingResult", "bend", "bending_model",
+           "bending_problem", "check_arguments", "scale_rotations"]
 
 #: the rise of the tangent bending stiffness, over the free skin's, that marks a lock
 LOCK_STIFFENING = 10.0
@@ -60,6 +69,9 @@ LOCK_STIFFENING = 10.0
 #: strip, bent into a circle, would pass through itself; the model has no membrane
 #: self-contact)
 MAX_TURN = 2.0 * np.pi
+#: the largest turn per pitch of a periodic cell, ``kappa p``: a quarter turn (the cell's
+#: scales meet the next cell's only, and past this the scales two cells on face them)
+MAX_CELL_TURN = 0.5 * np.pi
 
 
 def bending_model(model: Model) -> Model:
@@ -144,6 +156,8 @@ class BendingResult(EnergyBalance):
         from its reference, and relative to the membrane beneath it
     states, contacts : tuples per state
     status : :class:`~scaledskin.solve.status.Status`, with ``message``
+    periodic : bool, a periodic cell's run (module docstring): the model is one pitch,
+        the energies per pitch
     """
 
     design: Design
@@ -169,6 +183,7 @@ class BendingResult(EnergyBalance):
     message: str = ""
     cuts: int = 0
     jam: dict | None = None
+    periodic: bool = False
     requested_to: float = 0.0
     requested_steps: int = 0
     lock_stiffening: float = LOCK_STIFFENING
@@ -177,10 +192,16 @@ class BendingResult(EnergyBalance):
 
     def __repr__(self) -> str:
         lock = self.locking_curvature
-        return (f"<BendingResult {self.design.name or 'design'!r}: {self.status}, "
+        return (f"<BendingResult {self.design.name or 'design'!r}"
+                + (" (periodic cell)" if self.periodic else "") + f": {self.status}, "
                 f"{len(self.curvature)} states, kappa to "
                 + (f"{self.curvature[-1]:.4g}" if len(self.curvature) else "-")
                 + ", lock " + (f"{lock:.4g}" if lock is not None else "none") + ">")
+
+    @property
+    def pitch(self) -> float | None:
+        """A periodic run's pitch ``p`` (length); None for a strip."""
+        return float(self.model.design.membrane.length) if self.periodic else None
 
     @property
     def curvature_star(self) -> np.ndarray:
@@ -286,7 +307,8 @@ class BendingResult(EnergyBalance):
 
 
 def _result(design, model, path: PathResult, to, steps, settings, crossed,
-            friction: FrictionPath | None = None, cycle: bool = False) -> BendingResult:
+            friction: FrictionPath | None = None, cycle: bool = False,
+            periodic: bool = False) -> BendingResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     states = np.array([p.q for p in pts]) if pts else np.zeros((0, model.n_dof))
@@ -314,14 +336,15 @@ def _result(design, model, path: PathResult, to, steps, settings, crossed,
         work=work_done(model, states, gradients),
         dissipated=(np.array(friction.log[:len(pts)]) if friction is not None
                     else np.zeros(len(pts))),
-        cycle=bool(cycle),
+        cycle=bool(cycle), periodic=bool(periodic),
         status=path.status, message=path.message, cuts=path.cuts, jam=jam,
         requested_to=float(to), requested_steps=int(steps), settings=settings)
 
 
 def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings | None = None,
          progress=None, max_seconds: float | None = None,
-         allow_large: bool = False, cycle: bool = False) -> BendingResult:
+         allow_large: bool = False, cycle: bool = False,
+         periodic: bool = False) -> BendingResult:
     """Bend a design by opposite clamp turns from ``kappa = 0`` to ``to`` in ``steps``
     equal steps (the axial force free; module docstring).
 
@@ -345,32 +368,51 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
         Load to ``to`` and unload back to ``kappa = 0`` in as many steps: a hysteresis loop
         where the scales rub (``friction``), and the energy it dissipates
         (:attr:`BendingResult.dissipated_per_cycle`).
+    periodic : bool
+        Bend the endless chain the design is a stretch of, by its periodic cell (module
+        docstring; every scale group repeating at one pitch ``p``, ``|to| p`` at most
+        :data:`MAX_CELL_TURN`).
 
     Returns
     -------
     BendingResult
     """
-    to = check_arguments(design, to, steps, max_seconds, allow_large)
+    to = check_arguments(design, to, steps, max_seconds, allow_large, periodic)
     settings = settings or SolverSettings()
     with np.errstate(under="ignore"), time_budget(max_seconds):
-        model = bending_model(build_model(design))
+        model = cell_model(design) if periodic else bending_model(build_model(design))
         friction = friction_path(model)
         problem = bending_problem(model, friction)
         length = design.membrane.length
         path, crossed = follow_to(model, problem, to, steps, settings, progress,
                                   lambda p: f"kappa L_m = {p.t * length:.4g}", cycle)
-    result = _result(design, model, path, to, steps, settings, crossed, friction, cycle)
+    result = _result(design, model, path, to, steps, settings, crossed, friction, cycle,
+                     periodic)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result
 
 
 def check_arguments(design: Design, to: float, steps: int, max_seconds: float | None = None,
-                    allow_large: bool = False) -> float:
+                    allow_large: bool = False, periodic: bool = False) -> float:
     """Check the arguments of :func:`bend` without running it: raise
-    :class:`StudyArgumentError` naming the one at fault; return ``to`` as a float."""
+    :class:`StudyArgumentError` naming the one at fault (a design that is no chain, with
+    ``periodic``: :class:`~scaledskin.design.DesignError`); return ``to`` as a float."""
     length = design.membrane.length
     to = number_argument(to, "to")
+    if periodic:
+        pitch = chain_pitch(design)
+        if not (np.isfinite(to) and to != 0.0 and abs(to) * pitch <= MAX_CELL_TURN):
+            raise StudyArgumentError(
+                f"the final curvature `to` = {to!r} must be a non-zero number with |to| p at "
+                f"most {MAX_CELL_TURN:.4g} (a quarter turn per pitch, p = {pitch:g}, for a "
+                "periodic cell): 1 / length units, positive to put the top face on the "
+                "intrados", "to")
+        steps = steps_argument(steps, 1)
+        check_max_seconds(max_seconds)
+        if not allow_large:
+            check_size(cell_design(design), steps + 1)
+        return to
     if not (np.isfinite(to) and to != 0.0 and abs(to) * length <= MAX_TURN):
         raise StudyArgumentError(
             f"the final curvature `to` = {to!r} must be a non-zero number with |to| L_m at "

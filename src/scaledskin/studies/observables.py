@@ -53,9 +53,11 @@ def limit_values(model: Model, q: np.ndarray, evaluation) -> dict[str, float]:
 def scale_contacts(model: Model, contacts) -> int:
     """The penetrating vertices between two scales' bodies among ``contacts`` (a state's
     :class:`~scaledskin.model.contact.BodyContact` records): a scale bearing on a clamp
-    jaw is not a scale-to-scale contact (the paper's onsets count these only)."""
-    scales = len(model.rigid_bodies)
-    return sum(1 for c in contacts if c.bodies[0] < scales and c.bodies[1] < scales)
+    jaw is not a scale-to-scale contact (the paper's onsets count these only); a periodic
+    cell's images of its scales (after its rigid bodies, :mod:`scaledskin.model.cell`)
+    are scales."""
+    first, last = len(model.rigid_bodies), len(model.rigid_bodies) + len(model.jaws)
+    return sum(1 for c in contacts if not any(first <= b < last for b in c.bodies))
 
 
 def limit_crossed(model: Model, q: np.ndarray, evaluation,
