@@ -472,3 +472,29 @@ def test_a_cycle_loads_unloads_and_reports_its_dissipation(tmp_path):
     assert "over the cycle" in pressed.output
     summary = json.loads((tmp_path / "compress" / "summary.json").read_text())
     assert summary["study"]["cycle"] is True and summary["dissipated_per_cycle"] == 0.0
+
+
+def test_periodic_bends_the_endless_chain_by_its_cell_and_reads_back(tmp_path):
+    """--periodic: the cell's run, its pitch in the closing line and the summary, the
+    next cell's scale named in contacts.csv, and the result read back as the run made it."""
+    design = ROOT / "examples" / "imbricated_chain.toml"
+    bent = run("bend", design, "--to-curvature", 0.06, "--steps", 10, "--periodic", "--out",
+               tmp_path / "cell", "--quiet")
+    assert bent.exit_code == 0, bent.output
+    assert "periodic cell, pitch 2 mm" in bent.output
+    summary = json.loads((tmp_path / "cell" / "bending.json").read_text())
+    assert summary["study"]["periodic"] is True and summary["study"]["pitch"] == 2.0
+    with open(tmp_path / "cell" / "contacts.csv") as table:
+        rows = list(csv.DictReader(table))
+    assert rows and {r["scale_b"] for r in rows} == {"next_1"}
+    back = scaledskin.load_result(tmp_path / "cell")
+    assert back.periodic and back.pitch == 2.0
+    assert back.moment[-1] == pytest.approx(summary["final"]["M"])
+    assert back.n_scale_contacts[-1] > 0
+
+
+def test_periodic_refuses_a_design_that_is_no_chain(tmp_path):
+    bent = run("bend", STRIP, "--to-curvature", 0.01, "--periodic", "--out",
+               tmp_path / "cell", "--quiet")
+    assert bent.exit_code != 0 and "--periodic" in bent.output
+    assert "chain" in bent.output and not (tmp_path / "cell").exists()

@@ -319,15 +319,20 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for bending.csv, bending.json and the figures")
 @_CYCLE
+@click.option("--periodic", is_flag=True,
+              help="bend the endless chain the design is a stretch of (every scale group "
+              "repeating at one pitch): its periodic cell, one pitch with the next pitch's "
+              "scales as images; |kappa| p at most a quarter turn")
 @_MAX_SECONDS
 @_ALLOW_LARGE
 @_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def bend_command(design_file: Path, to: float, steps: int, out: Path, cycle: bool,
-                 max_seconds: float | None, allow_large: bool, formats: str,
+                 periodic: bool, max_seconds: float | None, allow_large: bool, formats: str,
                  quiet: bool) -> None:
     """Bend DESIGN_FILE purely: turn the clamps in opposite senses to --to-curvature, the
-    axial force free; moment against curvature, contact onsets and the lock."""
+    axial force free; moment against curvature, contact onsets and the lock (--periodic:
+    the endless chain's, by its periodic cell)."""
     from ..studies.bend import bend
     from ..studies.bend import check_arguments as check_bend
 
@@ -336,21 +341,26 @@ def bend_command(design_file: Path, to: float, steps: int, out: Path, cycle: boo
         design = load_design(design_file)
     except DesignError as exc:
         _fail(str(exc))
-    _check(lambda: check_bend(design, to, steps, max_seconds, allow_large),
-           {"to": "--to-curvature"})
+    try:
+        _check(lambda: check_bend(design, to, steps, max_seconds, allow_large, periodic),
+               {"to": "--to-curvature"})
+    except DesignError as exc:  # --periodic of a design that is no chain
+        _fail(f"--periodic: {exc}")
     _out_folder(out)
     total = 2 * steps if cycle else steps
     with tqdm(total=total, desc="bend", unit="step", leave=False, disable=quiet) as bar:
         result = _run_study(
             "bending study", out,
             lambda: bend(design, to=to, steps=steps, max_seconds=max_seconds,
-                         allow_large=allow_large, progress=_advance(bar), cycle=cycle),
+                         allow_large=allow_large, progress=_advance(bar), cycle=cycle,
+                         periodic=periodic),
             formats=figures)
     unit = design.units.length
     reached = (f"{len(result.curvature)} states to kappa = {result.curvature[-1]:.6g} 1/{unit}"
                if len(result.curvature) else "no state")
     first, lock = result.first_contact_curvature, result.locking_curvature
-    click.echo(f"{result.status}: {reached}; first contact at "
+    cell = f" (periodic cell, pitch {result.pitch:.6g} {unit})" if periodic else ""
+    click.echo(f"{result.status}{cell}: {reached}; first contact at "
                + (f"kappa = {first:.4g}" if first is not None else "none")
                + "; locks at " + (f"kappa = {lock:.4g}" if lock is not None else "none")
                + (f"; dissipated {result.dissipated_per_cycle:.4g} {design.units.force} "

@@ -2,7 +2,11 @@
 experiment: the membrane's centre line, every scale's outline and the clamp jaws, in the
 design's length unit, as CSV and as SVG.
 
-``state.csv``: one row per vertex, ``part`` (``membrane``, ``scale`` or ``jaw``),
+A periodic cell's state (``bend(..., periodic=True)``) adds the next cell, its image:
+``next_membrane`` and ``image`` parts.
+
+``state.csv``: one row per vertex, ``part`` (``membrane``, ``scale``, ``jaw``, and for a
+periodic cell ``next_membrane`` and ``image``),
 ``index`` (the scale's number counted along the strip from the left, with its face; the
 jaw's side), ``vertex`` and ``x``, ``y``. ``state.svg``: the same outlines, y up (the
 figure's frame, flipped into SVG's), one ``<polyline>`` for the membrane and one
@@ -11,7 +15,7 @@ figure's frame, flipped into SVG's), one ``<polyline>`` for the membrane and one
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from xml.sax.saxutils import escape
 
@@ -30,13 +34,16 @@ _SVG_UNITS = {"mm", "cm", "in"}
 @dataclass(frozen=True)
 class StateGeometry:
     """The outlines of one state, length units: ``membrane`` (n, 2), and ``scales`` and
-    ``jaws`` as ``(label, (k, 2) vertices)`` in drawing order."""
+    ``jaws`` as ``(label, (k, 2) vertices)`` in drawing order; a periodic cell's next cell,
+    ``next_membrane`` (n, 2) and its scales ``images`` (none for a strip)."""
 
     membrane: np.ndarray
     scales: tuple[tuple[str, np.ndarray], ...]
     jaws: tuple[tuple[str, np.ndarray], ...]
     length_unit: str = "mm"
     name: str = ""
+    next_membrane: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    images: tuple[tuple[str, np.ndarray], ...] = ()
 
 
 def state_geometry(model, q: np.ndarray) -> StateGeometry:
@@ -68,14 +75,22 @@ def state_geometry(model, q: np.ndarray) -> StateGeometry:
         face = "top" if verts[:, 1].mean() > end[1] else "bottom"
         jaws.append((f"{'left' if left else 'right'} {face}", verts))
     design = model.design
+    image = model.contact.image if model.contact is not None else None
+    if image is None:
+        return StateGeometry(membrane, tuple(labelled), tuple(jaws), design.units.length,
+                             design.name or "")
     return StateGeometry(membrane, tuple(labelled), tuple(jaws), design.units.length,
-                         design.name or "")
+                         design.name or "", image.carry(q, membrane),
+                         tuple((f"next {label}", image.carry(q, verts))
+                               for label, verts in labelled))
 
 
 def write_state_csv(geometry: StateGeometry, path: Path) -> Path:
     """``path``: one row per vertex (see the module docstring), atomically."""
     rows = [("membrane", "", i, x, y) for i, (x, y) in enumerate(geometry.membrane)]
-    for part, outlines in (("scale", geometry.scales), ("jaw", geometry.jaws)):
+    rows += [("next_membrane", "", i, x, y) for i, (x, y) in enumerate(geometry.next_membrane)]
+    for part, outlines in (("scale", geometry.scales), ("jaw", geometry.jaws),
+                           ("image", geometry.images)):
         rows += [(part, label, i, x, y) for label, verts in outlines
                  for i, (x, y) in enumerate(verts)]
     names = ["part", "index", "vertex", "x", "y"]
@@ -86,8 +101,9 @@ def write_state_csv(geometry: StateGeometry, path: Path) -> Path:
 
 def write_state_svg(geometry: StateGeometry, path: Path, margin: float = 2.0) -> Path:
     """``path``: the outlines as SVG (y up), ``margin`` length units around them."""
-    every = np.vstack([geometry.membrane, *(v for _, v in geometry.scales),
-                       *(v for _, v in geometry.jaws)])
+    every = np.vstack([geometry.membrane, geometry.next_membrane,
+                       *(v for _, v in geometry.scales), *(v for _, v in geometry.jaws),
+                       *(v for _, v in geometry.images)])
     low, high = every.min(axis=0) - margin, every.max(axis=0) + margin
     width, height = high - low
 
@@ -114,6 +130,13 @@ def write_state_svg(geometry: StateGeometry, path: Path, margin: float = 2.0) ->
         "</g>",
         f'<polyline id="membrane" fill="none" stroke="#1f77b4" '
         f'stroke-width="{3 * stroke:.3g}" points="{points(geometry.membrane)}"/>',
+        *([f'<g id="next cell" fill="#1f77b4" fill-opacity="0.15" stroke="#7f7f7f" '
+           f'stroke-width="{stroke:.3g}" stroke-dasharray="{4 * stroke:.3g}">',
+           *(f'<polygon id="{escape(label)}" points="{points(v)}"/>'
+             for label, v in geometry.images),
+           f'<polyline id="next membrane" fill="none" '
+           f'stroke-width="{3 * stroke:.3g}" points="{points(geometry.next_membrane)}"/>',
+           "</g>"] if len(geometry.next_membrane) else []),
         "</svg>",
     ]
     path = Path(path)

@@ -335,7 +335,8 @@ def scale_numbers(model) -> dict[tuple[int, int], tuple[str, int | str]]:
     """``(body, polygon)`` to ``(face, number)``: each scale's face and its number on that
     face, 1 at the left clamp (the numbering of the design's scales, left to right); a clamp
     jaw (``model.jaws``, after the rigid bodies in ``model.contact_bodies``) is named
-    ``"clamp_left"`` or ``"clamp_right"`` instead of a number."""
+    ``"clamp_left"`` or ``"clamp_right"`` instead of a number; a periodic cell's image of
+    its scale ``k`` (after its rigid bodies) ``"next_<k>"``."""
     on_face: dict[str, list[tuple[float, int, int]]] = {"top": [], "bottom": []}
     for b, body in enumerate(model.rigid_bodies):
         for p, poly in enumerate(body.polygons):
@@ -348,6 +349,9 @@ def scale_numbers(model) -> dict[tuple[int, int], tuple[str, int | str]]:
     for j, jaw in enumerate(model.jaws):
         side = "clamp_left" if jaw.s_range[0] == 0.0 else "clamp_right"
         numbers[(first_jaw + j, 0)] = (jaw.faces[0], side)
+    if model.contact is not None and model.contact.image is not None:
+        for (b, p), (face, k) in list(numbers.items()):  # a periodic cell's images
+            numbers[(first_jaw + b, p)] = (face, f"next_{k}")
     return numbers
 
 
@@ -383,6 +387,7 @@ def bending_summary(result: BendingResult) -> dict[str, Any]:
         "design": result.design.to_dict(),
         "study": {"kind": "bend", "to": result.requested_to, "steps": result.requested_steps,
                   "cycle": result.cycle, "lock_stiffening": result.lock_stiffening,
+                  "periodic": result.periodic, "pitch": result.pitch,
                   "settings": vars(result.settings)},
         **_energy_summary(result),
         "status": str(result.status),
@@ -539,7 +544,11 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
         from ..studies.compression import force_problem
 
         model = force_problem(model)[0]
-    if kind == "bending.json":  # the right clamp's x is free
+    if kind == "bending.json" and summary["study"].get("periodic"):  # the chain's cell
+        from ..model.cell import cell_model
+
+        model = cell_model(design)
+    elif kind == "bending.json":  # the right clamp's x is free
         from ..studies.bend import bending_model
 
         model = bending_model(model)
@@ -612,4 +621,4 @@ def _bending_result(design, model, summary, arrays, states, contacts, status, me
         status=status, message=message, cuts=int(summary.get("step_cuts", 0)),
         jam=summary.get("jam"), requested_to=float(study["to"]),
         requested_steps=int(study["steps"]), lock_stiffening=float(study["lock_stiffening"]),
-        settings=settings, version=version)
+        periodic=bool(study.get("periodic", False)), settings=settings, version=version)

@@ -182,7 +182,7 @@ def compression_curves_figure(results: dict[str, CompressionResult],
 
 def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=None):
     """Draw the membrane centre line, the scales, the clamp jaws (grey) and the contact
-    points of one state."""
+    points of one state; a periodic cell's next cell (its image) dashed and paler."""
     from .geometry import state_geometry  # the outlines the export writes, drawn
 
     geometry = state_geometry(model, q)
@@ -196,6 +196,12 @@ def draw_state(ax, model: Model, q: np.ndarray, color="C0", contacts=(), label=N
             ax.plot(edges[:, 0], edges[:, 1], "-", color=color, lw=2.5)
     for _, verts in geometry.scales:
         ax.add_patch(Polygon(verts, closed=True, fc=color, ec="k", lw=0.5, alpha=0.35))
+    if len(geometry.next_membrane):
+        nxt = geometry.next_membrane
+        ax.plot(nxt[:, 0], nxt[:, 1], "--", color=color, lw=1.0, alpha=0.6)
+        for _, verts in geometry.images:
+            ax.add_patch(Polygon(verts, closed=True, fc=color, ec="0.4", lw=0.5, ls="--",
+                                 alpha=0.15))
     for contact in contacts:
         ax.plot(*contact.point, "o", color="C3", ms=3)
 
@@ -308,10 +314,12 @@ def _draw_bending(fig, result: BendingResult) -> None:
     ax = fig.subplots()
     _bending_axes(ax, result)
     _bare_line(ax, [result])
-    length = result.design.membrane.length
+    length = result.pitch if result.periodic else result.design.membrane.length
     top = ax.secondary_xaxis("top", functions=(lambda k: k * length, lambda r: r / length))
-    top.set_xlabel(r"total turn $\kappa L_m$ (rad)")
-    ax.set_title(f"pure bending ({result.status})", fontsize=10)
+    top.set_xlabel(r"turn per pitch $\kappa p$ (rad)" if result.periodic else
+                   r"total turn $\kappa L_m$ (rad)")
+    ax.set_title("pure bending" + (", the periodic cell" if result.periodic else "")
+                 + f" ({result.status})", fontsize=10)
     ax.legend(loc="best", fontsize=8)
 
 

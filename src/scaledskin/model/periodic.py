@@ -84,6 +84,16 @@ class PeriodicImage:
         poses[:, 2] = q[self.masters[:, 2]] + alpha
         return np.concatenate([q, poses.ravel()])
 
+    def carry(self, q: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Points (k, 2) of the cell at ``q`` carried into the next cell by ``T`` (length):
+        for figures, the next cell's membrane and scales."""
+        q = np.asarray(q, dtype=float)
+        alpha = q[self.right[2]] - q[self.left[2]]
+        c, s = np.cos(alpha), np.sin(alpha)
+        d = np.asarray(points, dtype=float) - q[self.left[:2]]
+        return q[self.right[:2]] + np.stack([c * d[:, 0] - s * d[:, 1],
+                                             s * d[:, 0] + c * d[:, 1]], axis=1)
+
     def pull_back(self, q: np.ndarray, dofs: np.ndarray, gradient: np.ndarray,
                   hessian: np.ndarray | None = None, coupling: np.ndarray | None = None):
         """Pair terms on augmented DOFs, brought back onto the cell's by the chain rule.
