@@ -175,8 +175,10 @@ def test_rubbing_scales_make_a_hysteresis_loop_and_dissipate():
     along the next plate, against friction both ways, so the loading moment stands above
     the unloading one at the same curvature, the cycle dissipates energy and the work done
     on the skin is not given back. The balance W = U - U_0 + D closes to the trapezoid
-    rule's error (measured 1.3e-6 of the work done in loading with friction, 2.7e-7
-    without)."""
+    rule's error at every state, within 1e-6 of the work done (issue 21; measured 1.4e-7
+    with friction, 2.7e-7 without). The turn reverses the friction within a slip of
+    2 s0: a near jump of the moment, resolved by the cycle's short first step back
+    (1.3e-6, the same at 20 and 40 steps, with the turn inside a whole step)."""
     rubbing = bend(imbricated_chain(0.2), to=0.1, steps=20, cycle=True)
     plain = bend(imbricated_chain(0.0), to=0.1, steps=20, cycle=True)
     assert rubbing.status.value == plain.status.value == "converged"
@@ -189,5 +191,5 @@ def test_rubbing_scales_make_a_hysteresis_loop_and_dissipate():
     assert up > down
     # what the cycle kept is what friction dissipated
     assert rubbing.work[-1] == pytest.approx(rubbing.dissipated_per_cycle, rel=0.1)
-    assert np.abs(rubbing.energy_balance).max() < 1e-5 * rubbing.work.max()
+    assert np.abs(rubbing.energy_balance).max() < 1e-6 * rubbing.work.max()
     assert np.abs(plain.energy_balance).max() < 1e-6 * plain.work.max()

@@ -414,11 +414,27 @@ def _folds(model, path: PathResult, control: str = "displacement") -> tuple[dict
     return tuple(out)
 
 
-def path_targets(to: float, steps: int, cycle: bool = False) -> np.ndarray:
+#: a frictional cycle's first step back, in units of its steps: the turn reverses every
+#: sliding contact's friction within a slip of twice the pre-sliding slip, a near jump of
+#: the reactions that a whole step would put inside itself (the trapezoid rule first
+#: order there: 1.3e-6 of the work done on the imbricated hysteresis test, 1.4e-7 with
+#: this step)
+TURN_STEP = 1e-3
+
+
+def path_targets(to: float, steps: int, cycle: bool = False,
+                 turn: bool = False) -> np.ndarray:
     """The path parameter's requested values: ``steps`` equal steps from 0 to ``to``, and
-    with ``cycle`` as many back to 0 (a loading cycle: ``2 steps + 1`` values)."""
+    with ``cycle`` as many back to 0 (``2 steps + 1`` values); ``turn`` (a frictional
+    cycle) starts the way back with a short step (:data:`TURN_STEP`), one value more. A
+    frictionless cycle retraces its states, so that the trapezoid rule's errors cancel
+    over it."""
     out = np.linspace(0.0, to, int(steps) + 1)
-    return np.concatenate([out, out[-2::-1]]) if cycle else out
+    if not cycle:
+        return out
+    back = out[-2::-1]
+    first = [to + TURN_STEP * (back[0] - to)] if turn else []
+    return np.concatenate([out, first, back])
 
 
 def follow_to(model: Model, problem: Problem, to: float, steps: int,
@@ -445,7 +461,7 @@ def follow_to(model: Model, problem: Problem, to: float, steps: int,
         # a path-dependent problem (friction) commits its history at each accepted state:
         # steps in the parameter only, no arc-length trials on copies of the path
         settings = replace(settings, continuation=False)
-    targets = path_targets(to, steps, cycle)
+    targets = path_targets(to, steps, cycle, turn=problem.commit is not None)
     total = len(targets) - 1
     tick = (lambda k: progress(k, total)) if progress is not None else None
     crossed: list = []
