@@ -498,3 +498,25 @@ def test_periodic_refuses_a_design_that_is_no_chain(tmp_path):
                tmp_path / "cell", "--quiet")
     assert bent.exit_code != 0 and "--periodic" in bent.output
     assert "chain" in bent.output and not (tmp_path / "cell").exists()
+
+
+def test_a_landscape_cycle_writes_its_loop_and_reads_it_back(tmp_path):
+    """landscape --cycle: the loop's line, loop.csv, loop.png and the summary's loop, read
+    back by load_result as the run made it."""
+    design = tmp_path / "three.toml"
+    design.write_text(
+        '[membrane]\nlength = 50.0\nthickness = 1.4\nwidth = 10.0\nmodulus = 4.5\n'
+        '[[scales]]\nface = "both"\ncount = 3\nthickness = 1.5\ngap = 2.0\n'
+        'contact_modulus = 3000.0\n[limits]\nmembrane_strain = inf\nbond_stress_star = inf\n')
+    probed = run("landscape", design, "--steps", 40, "--cycle", "--out", tmp_path / "loop",
+                 "--quiet")
+    assert probed.exit_code == 0, probed.output
+    assert "the loop converged, dissipated 0 N mm" in probed.output
+    folder = tmp_path / "loop"
+    assert (folder / "loop.csv").is_file() and (folder / "loop.png").is_file()
+    summary = json.loads((folder / "modes.json").read_text())
+    assert summary["loop"]["dissipated_per_cycle"] == 0.0
+    assert {"loop.csv", "loop.png"} <= set(summary["files"])
+    back = scaledskin.load_result(folder)
+    assert back.cycle and len(back.loop.work) == summary["loop"]["states"]
+    assert back.loop.work[-1] == pytest.approx(summary["loop"]["work_per_cycle"], rel=1e-9)

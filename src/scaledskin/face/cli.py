@@ -278,14 +278,18 @@ def compress_command(design_file: Path, to: float, control: str, steps: int, out
               help="probe steps over the whole sweep")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="directory for landscape.csv, modes.json and the figures")
+@click.option("--cycle", is_flag=True,
+              help="also push the probe across and back with the scales' friction: the "
+              "hysteresis loop (loop.csv, loop.png) and the energy it dissipates")
 @_MAX_SECONDS
 @_ALLOW_LARGE
 @_FORMAT
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def landscape_command(design_file: Path, star: float, steps: int, out: Path,
+def landscape_command(design_file: Path, star: float, steps: int, out: Path, cycle: bool,
                       max_seconds: float | None, allow_large: bool, formats: str,
                       quiet: bool) -> None:
-    """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes."""
+    """Probe the energy landscape of DESIGN_FILE: sweep the mid-point across the modes
+    (--cycle: and across and back, the loop of rubbing scales)."""
     from ..studies.landscape import check_arguments as check_landscape
     from ..studies.landscape import landscape
 
@@ -301,10 +305,15 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path,
             "landscape", out,
             lambda: landscape(design, end_shortening_star=star, steps=steps,
                               max_seconds=max_seconds, allow_large=allow_large,
-                              progress=_advance(bar)), formats=figures)
+                              progress=_advance(bar), cycle=cycle), formats=figures)
     modes = ", ".join(f"{m.kind} at {m.delta_T_star:+.3f} ({m.verdict})" for m in result.modes)
     jam = " (jammed)" if result.jammed and result.status != "jammed" else ""
-    click.echo(f"{result.status}{jam}: modes {modes or 'none'}; "
+    loop = ""
+    if result.loop is not None:
+        units = design.units
+        loop = (f"; the loop {result.loop.status}, dissipated "
+                f"{result.loop.dissipated_per_cycle:.4g} {units.force} {units.length}")
+    click.echo(f"{result.status}{jam}: modes {modes or 'none'}{loop}; "
                f"files in {out}")
     _fail_unless_converged("landscape", result)
 

@@ -107,12 +107,12 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> Path:
 SUMMARIES = ("summary.json", "modes.json", "bending.json")
 #: the formats a study's figures may be written in (``save(..., formats=...)``)
 FIGURE_FORMATS = ("png", "svg", "pdf")
-_FIGURES = ("compression", "curvature", "shapes", "landscape", "bending")
+_FIGURES = ("compression", "curvature", "shapes", "landscape", "bending", "loop")
 #: every file a study writes: a run removes them all (summaries first), so a folder never
 #: holds one run's summary beside another run's files, even after a run killed half way
 STUDY_FILES = SUMMARIES + (
     "compression.csv", "contacts.csv", "curvature.csv", "hinge_curvature.csv",
-    "landscape.csv", "bending.csv", "rotations.csv", "states.npz") + tuple(
+    "landscape.csv", "bending.csv", "rotations.csv", "loop.csv", "states.npz") + tuple(
         f"{name}.{fmt}" for name in _FIGURES for fmt in FIGURE_FORMATS)
 
 
@@ -460,7 +460,22 @@ def landscape_summary(result: LandscapeResult) -> dict[str, Any]:
         "bifurcations": [{"delta_T_star": b} for b in result.bifurcations],
         "folds": list(result.folds),
         "modes": [m.to_dict() for m in result.modes],
+        **_loop_summary(result.loop),
     }
+
+
+def _loop_summary(loop) -> dict[str, Any]:
+    """A landscape's load cycle in its summary (nothing without one)."""
+    if loop is None:
+        return {}
+    balance = loop.energy_balance
+    return {"loop": {"status": str(loop.status), "message": loop.message,
+                     "states": len(loop.work),
+                     "dissipated_per_cycle": loop.dissipated_per_cycle,
+                     "work_per_cycle": float(loop.work[-1]) if len(loop.work) else None,
+                     "max_energy_balance": (float(np.abs(balance).max()) if len(balance)
+                                            else None),
+                     "snaps": list(loop.snaps)}}
 
 
 def save_landscape(result: LandscapeResult, directory: str | Path,
@@ -471,7 +486,8 @@ def save_landscape(result: LandscapeResult, directory: str | Path,
     ----------
     result : LandscapeResult
     directory : str or Path
-        Folder for ``landscape.csv``, ``modes.json``, ``landscape.png`` and ``shapes.png``.
+        Folder for ``landscape.csv``, ``modes.json``, ``landscape.png`` and ``shapes.png``;
+        with a load cycle, ``loop.csv`` and ``loop.png`` too.
 
     Returns
     -------
@@ -487,10 +503,14 @@ def save_landscape(result: LandscapeResult, directory: str | Path,
     written = [write_csv(directory / "landscape.csv", columns),
                write_npz(directory / "states.npz",
                          {"states": _states(result, result.model.n_dof + 1), **columns})]
+    if result.loop is not None:
+        written.append(write_csv(directory / "loop.csv", result.loop.columns()))
     if len(result.delta_T_star):
         with plot.saving_formats(formats):
             written += [plot.landscape_curves([result], directory / "landscape.png"),
                         plot.mode_shapes(result, directory / "shapes.png")]
+            if result.loop is not None and len(result.loop.work):
+                written.append(plot.probe_loop(result, directory / "loop.png"))
     written = _in_formats(written, formats)
     summary = landscape_summary(result)  # last: the run is complete, these are its files
     summary["files"] = sorted(p.name for p in written)
@@ -591,7 +611,24 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
         U0=float("nan") if summary["U0"] is None else float(summary["U0"]),
         settings=settings, version=version, start=None, jam=summary.get("jam"),
         reached_mirror=bool(summary.get("reached_mirror", True)),
-        folds=tuple(summary.get("folds", ())))
+        folds=tuple(summary.get("folds", ())), loop=_read_loop(directory, summary))
+
+
+def _read_loop(directory: Path, summary: dict):
+    """A saved landscape's load cycle from ``loop.csv`` and its summary (None without
+    one; its states are not saved)."""
+    from ..solve.status import Status
+    from ..studies.probe_loop import ProbeLoop
+
+    saved = summary.get("loop")
+    if saved is None:
+        return None
+    table = np.genfromtxt(directory / "loop.csv", delimiter=",", names=True, ndmin=1)
+    return ProbeLoop(
+        delta_T_star=table["delta_T_star"], F_T_star=table["F_T_star"], energy=table["U"],
+        work=table["W"], dissipated=table["D"], n_contacts=table["n_contacts"].astype(int),
+        snaps=tuple(saved.get("snaps", ())), status=Status(saved["status"]),
+        message=saved.get("message") or "")
 
 
 def _balance_arrays(arrays, study, n: int) -> dict:

@@ -500,6 +500,47 @@ def landscape_curves(results, path: Path, labels=None, title=None) -> Path:
     return _save(landscape_figure(results, labels, title), path)
 
 
+def probe_loop_figure(result: LandscapeResult) -> Figure:
+    """A landscape's load cycle: ``F_T*`` against ``delta_T*`` out and back (the
+    hysteresis loop of rubbing scales), and what the skin kept of the work against what
+    friction dissipated, state by state."""
+    loop = result.loop
+    fig = Figure(figsize=(6, 6.4), layout="constrained")
+    ax_f, ax_e = fig.subplots(2, 1)
+    turn = int(np.argmin(loop.delta_T_star * np.sign(loop.delta_T_star[0] or 1.0)))
+    ax_f.plot(loop.delta_T_star[:turn + 1], loop.F_T_star[:turn + 1], "-", color="C0",
+              lw=1.5, label="across")
+    ax_f.plot(loop.delta_T_star[turn:], loop.F_T_star[turn:], "-", color="C3", lw=1.5,
+              label="back")
+    ax_f.axhline(0.0, color="0.5", lw=0.7)
+    span = np.percentile(np.abs(loop.F_T_star), 90) if len(loop.F_T_star) else 0.0
+    if span > 0:  # the far end of the sweep, pressed into locked scales, off the scale
+        ax_f.set_ylim(-1.5 * span, 1.5 * span)
+    ax_f.set_xlabel(r"$\delta_T^* = \delta_T / L_m$")
+    ax_f.set_ylabel(r"$F_T^* = F_T L_m^2 / EI$")
+    length, force = _units(result.design)
+    dissipated = loop.dissipated_per_cycle
+    ax_f.set_title(f"the probe's load cycle ({loop.status}): dissipated "
+                   f"{dissipated:.4g} {plain(force)} {plain(length)}", fontsize=10)
+    ax_f.legend(fontsize=8)
+    states = np.arange(len(loop.work))
+    ax_e.plot(states, loop.work - (loop.energy - loop.energy[0]), "-",
+              label=r"$W - (U - U_0)$: the work the skin kept")
+    ax_e.plot(states, loop.dissipated, "-", label="D: the energy friction dissipated")
+    ax_e.plot(states, loop.energy_balance, ":", color="k", label="their difference, the balance")
+    ax_e.set_xlabel("state along the loop")
+    ax_e.set_ylabel(f"energy ({plain(force)} {plain(length)})")
+    ax_e.legend(fontsize=8)
+    for ax in (ax_f, ax_e):
+        ax.grid(alpha=0.3)
+    return fig
+
+
+def probe_loop(result: LandscapeResult, path: Path) -> Path:
+    """:func:`probe_loop_figure`, saved to ``path``."""
+    return _save(probe_loop_figure(result), path)
+
+
 def mode_shapes_figure(result: LandscapeResult) -> Figure:
     """The shape at each mode found along the probe, one panel each, at the mode's own
     equilibrium state (the probe state nearest it)."""

@@ -383,6 +383,14 @@ class FrictionPath:
         return cls(FrictionHistory(np.array(q0, dtype=float), {}, 0.0),
                    lagged={} if lagged else None, lagging=bool(lagged))
 
+    @classmethod
+    def resume(cls, history: FrictionHistory, lagged: bool = LAGGED) -> FrictionPath:
+        """A path that goes on from another's last state, its contacts' anchors and limits
+        held there; its ``log`` counts the energy dissipated from there on."""
+        return cls(FrictionHistory(np.array(history.q, dtype=float), dict(history.anchors),
+                                   0.0),
+                   lagged={} if lagged else None, lagging=bool(lagged))
+
     def hold(self, terms: FrictionTerms | None) -> None:
         """Hold the Coulomb limits of ``terms`` (an iterate's) for the trials from it."""
         if self.lagged is not None:

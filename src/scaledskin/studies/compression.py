@@ -217,6 +217,10 @@ class CompressionResult(EnergyBalance):
     control: str = "displacement"
     settings: SolverSettings = SolverSettings()
     version: str = __version__
+    #: friction's history at the last state (:class:`~scaledskin.model.friction.
+    #: FrictionHistory`: a path that goes on from there starts from it); None without
+    #: friction
+    friction_history: object = field(default=None, repr=False)
 
     @property
     def end_shortening_star(self) -> np.ndarray:
@@ -320,7 +324,7 @@ class CompressionResult(EnergyBalance):
 
 def _result(design, model, path: PathResult, to, steps, settings,
             crossed=None, control: str = "displacement", dissipated=None,
-            cycle: bool = False) -> CompressionResult:
+            cycle: bool = False, history=None) -> CompressionResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     mid0 = model.midpoint.position(model.q_ref)[1]
@@ -354,7 +358,7 @@ def _result(design, model, path: PathResult, to, steps, settings,
         bifurcations=path.bifurcations, folds=_folds(model, path, control),
         jam=_jam(model, path, crossed, control),
         requested_to=float(to), requested_steps=int(steps), settings=settings,
-        control=control,
+        control=control, friction_history=history,
     )
 
 
@@ -524,7 +528,8 @@ def compress(design: Design, to: float, steps: int = 100,
             lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}",
             cycle)
     result = _result(design, model, path, to, steps, settings, crossed, control,
-                     None if friction is None else friction.log, cycle)
+                     None if friction is None else friction.log, cycle,
+                     None if friction is None else friction.history)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

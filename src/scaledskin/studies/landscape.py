@@ -28,6 +28,7 @@ from .._version import __version__
 from ..design import Classification, Contact, Design, Limits
 from ..model.assembly import Model
 from ..model.energy import evaluate
+from ..model.friction import FrictionPath
 from ..model.load import with_dead_load
 from ..model.probe import with_probe
 from ..solve import linalg
@@ -39,6 +40,7 @@ from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import ROUNDOFF, check_max_seconds, number_argument, steps_argument
 from .compression import CompressionResult, compress, compression_problem, data_frame
 from .observables import classify_mode, describe_limit, limit_crossed
+from .probe_loop import ProbeLoop, probe_loop
 from .size import check_size
 
 __all__ = ["LandscapeResult", "Mode", "check_arguments", "landscape"]
@@ -52,22 +54,24 @@ MODE_CHUNK = 2
 PROBE_SETTINGS = SolverSettings(max_cuts=5, max_iterations=20)
 
 
-def probe_problem(model: Model, end_shortening: float,
-                  control: str = "displacement") -> tuple[Model, Problem]:
+def probe_problem(model: Model, end_shortening: float, control: str = "displacement",
+                  friction: FrictionPath | None = None) -> tuple[Model, Problem]:
     """The compressed model with the mid-point probe spring (:mod:`~scaledskin.model.probe`)
     and its problem: DOF ``model.n_dof`` is the probe's ghost, prescribed to ``t``.
 
     ``control="force"``: the ghost is free and carries a dead transverse load ``t`` (force
     units, along +y; :mod:`~scaledskin.model.load`) on a second ghost DOF, so the path is
     the strip under a prescribed transverse force, whose limit points (the largest force
-    the strip resists before it snaps through) arc length passes."""
+    the strip resists before it snaps through) arc length passes. ``friction``: the
+    probe path's friction history (:meth:`~scaledskin.model.friction.FrictionPath.resume`
+    of the compression's), None for the frictionless probe of the landscape."""
     membrane = model.design.membrane
     probed = with_probe(model, PROBE_STIFFNESS * membrane.axial_stiffness / membrane.length)
     ghost = probed.probe_dof
     if control == "force":
         free = np.sort(np.append(probed.free_dofs, ghost))
         probed = with_dead_load(probed, ghost, -1.0, free=free)  # V = -F (p - p_ref)
-    base = compression_problem(probed)
+    base = compression_problem(probed, friction)
     load = probed.n_dof - 1
 
     def prescribe(q_ext: np.ndarray, t: float) -> np.ndarray:
@@ -180,6 +184,19 @@ class LandscapeResult:
     #: turns back), each ``{"delta_T_star", "F_T_star", "U_star"}`` at the fold, and
     #: ``snap``: True where the path turned back for good and snapped from there
     folds: tuple = ()
+    #: the load cycle of ``cycle=True`` (:mod:`.probe_loop`): the probe across and back
+    #: with the scales' friction; None without one
+    loop: ProbeLoop | None = field(default=None, repr=False)
+
+    @property
+    def cycle(self) -> bool:
+        """Whether the landscape has a load cycle (:attr:`loop`)."""
+        return self.loop is not None
+
+    @property
+    def dissipated_per_cycle(self) -> float | None:
+        """The energy the loop dissipated (force length; None: no loop)."""
+        return self.loop.dissipated_per_cycle if self.loop is not None else None
 
     def __repr__(self) -> str:
         modes = ", ".join(f"{m.kind} {m.delta_T_star:+.3f} {m.verdict}" for m in self.modes)
@@ -436,7 +453,7 @@ def _sweep(problem, model, q_start, start, stop, steps, settings, progress=None)
 def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
               reach: float = 1.4, settings: SolverSettings | None = None,
               progress=None, max_seconds: float | None = None,
-              allow_large: bool = False) -> LandscapeResult:
+              allow_large: bool = False, cycle: bool = False) -> LandscapeResult:
     """Probe the energy landscape of a design at ``delta_L* = end_shortening_star``
     (gradual underflow to zero is never an error here).
 
@@ -461,10 +478,14 @@ def landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120
         probe states converged so far (modes among them are not refined).
     allow_large : bool
         Run a study estimated beyond the size limits (:mod:`.size`).
+    cycle : bool
+        Also push the probe across and bring it back to the start, with the scales'
+        friction (:mod:`.probe_loop`): a hysteresis loop and the energy it dissipates
+        (:attr:`LandscapeResult.loop`, :attr:`LandscapeResult.dissipated_per_cycle`).
     """
     star = check_arguments(design, end_shortening_star, steps, max_seconds, allow_large)
     with np.errstate(under="ignore"), time_budget(max_seconds):
-        return _landscape(design, star, int(steps), reach, settings, progress)
+        return _landscape(design, star, int(steps), reach, settings, progress, cycle)
 
 
 def check_arguments(design: Design, end_shortening_star: float, steps: int,
@@ -487,7 +508,7 @@ def check_arguments(design: Design, end_shortening_star: float, steps: int,
 
 def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 120,
                reach: float = 1.4, settings: SolverSettings | None = None,
-               progress=None) -> LandscapeResult:
+               progress=None, cycle: bool = False) -> LandscapeResult:
     """The body of :func:`landscape`."""
     settings = settings or PROBE_SETTINGS
     length = design.membrane.length
@@ -495,7 +516,8 @@ def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 12
     steps_in = _compression_steps(end_shortening_star)
     across_steps = int(steps * (1 + reach) / (2 * reach))
     outward_steps = max(4, int(steps * (reach - 1) / (2 * reach)))
-    ticks = _Progress(progress, steps_in + across_steps + outward_steps)
+    ticks = _Progress(progress, steps_in + (3 if cycle else 1) * across_steps
+                      + outward_steps)
     start = compress(design, to=delta_l, steps=steps_in, settings=settings, allow_large=True,
                      progress=ticks.at(0))
     if start.status is not Status.CONVERGED:  # no start mode: nothing to probe
@@ -522,6 +544,13 @@ def _landscape(design: Design, end_shortening_star: float = 0.1, steps: int = 12
                         settings, ticks.at(steps_in + across_steps))
     result = _assemble(design, model, problem, start, u0, across, outward, y0, settings,
                        end_shortening_star, crossed)
+    if cycle:
+        loop = probe_loop(model, lambda friction: probe_problem(model, delta_l,
+                                                                friction=friction),
+                          q0, start.friction_history, y0 + t0, y0 - reach * t0,
+                          across_steps, settings,
+                          ticks.at(steps_in + across_steps + outward_steps))
+        result = replace(result, loop=loop)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

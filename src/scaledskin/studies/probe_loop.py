@@ -1,0 +1,126 @@
+"""A landscape's load cycle (``landscape(..., cycle=True)``): the probe pushed across and
+brought back, with the scales' friction.
+
+The energy landscape maps the energy the skin stores (its modes and barriers are those of
+the frictionless potential: friction changes which equilibria a path reaches, not the
+energy stored in them, so the landscape's own probe leaves it out). Where the scales rub
+(``scales.friction``), the loop is what friction adds: from the compressed start mode,
+with the compression's friction history (:meth:`~scaledskin.model.friction.FrictionPath.
+resume`), the probe moves the mid-point across toward the mirrored mode and back to the
+start, and the force it takes on the way back is not the force on the way out. The loop
+reports ``F_T*`` against ``delta_T*`` in path order, the work done through the probe, the
+energy friction dissipated and the balance ``W - (U - U_0) - D`` per state, with ``U`` the
+skin's stored energy and the probe spring's (the work is done at the spring's far end).
+
+Where the probe path crosses a bifurcation (the C to S branch switch of a buckled strip,
+:attr:`ProbeLoop.snaps`) inside a step, the follower leaves the lost branch by a descent
+at the step's end: a kink of the reactions that the trapezoid rule integrates to first
+order. Measured on three scales per face (``tests/studies/test_probe_loop.py``, 40 probe
+steps): the frictionless loop gives its work back to 0.031 N mm of a peak of 63 (the first
+step's switch, 0.024 of it); with ``mu = 0.3`` the loop keeps 4.56 N mm where friction
+dissipated 4.34.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..model.assembly import Model
+from ..model.friction import FrictionPath
+from ..solve.newton import SolverSettings
+from ..solve.path import follow_path
+from ..solve.status import Status
+from .observables import EnergyBalance, work_done
+
+__all__ = ["LOOP_SETTINGS", "ProbeLoop", "probe_loop"]
+
+#: the least cuts and iterations of a frictional loop's steps (the landscape's probe
+#: settings give up sooner: measured on a two-faced strip of three scales with mu = 0.3,
+#: 5 cuts stalled at the first contact, 10 with 40 iterations passed it)
+LOOP_SETTINGS = SolverSettings(max_cuts=10, max_iterations=40)
+
+
+@dataclass(frozen=True, repr=False)
+class ProbeLoop(EnergyBalance):
+    """One probe cycle: arrays with one entry per converged state, in path order.
+
+    Attributes
+    ----------
+    delta_T_star, F_T_star : arrays, the mid-point's move over ``L_m`` and the probe's
+        force, ``F_T L_m^2 / (E I)``
+    energy : array, the skin's stored energy and the probe spring's (force length)
+    work, dissipated : arrays, force length (:class:`~.observables.EnergyBalance`)
+    n_contacts : array
+    snaps : tuple of float, ``delta_T*`` where the path left a lost branch
+    status, message : how the loop's path ended
+    """
+
+    delta_T_star: np.ndarray
+    F_T_star: np.ndarray
+    energy: np.ndarray
+    work: np.ndarray
+    dissipated: np.ndarray
+    n_contacts: np.ndarray
+    snaps: tuple = ()
+    status: Status = Status.CONVERGED
+    message: str = ""
+    cycle: bool = True
+    states: tuple = field(default=(), repr=False)
+
+    def __repr__(self) -> str:
+        return (f"<ProbeLoop: {self.status}, {len(self.delta_T_star)} states, dissipated "
+                f"{self.dissipated_per_cycle}>")
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """``loop.csv``: one row per state of the loop."""
+        return {"delta_T_star": self.delta_T_star, "F_T_star": self.F_T_star,
+                "U": self.energy, "W": self.work, "D": self.dissipated,
+                "balance": self.energy_balance, "n_contacts": self.n_contacts}
+
+
+def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
+               stop: float, steps: int, settings: SolverSettings,
+               progress=None) -> ProbeLoop:
+    """Push the probe from ``start`` to ``stop`` (mid-point heights, length) and back in
+    ``steps`` steps each way.
+
+    Parameters
+    ----------
+    model : the compressed design's model (without the probe)
+    problem_for : callable, ``problem_for(friction) -> (probed model, Problem)``, the
+        probe problem along a friction history (:func:`.landscape.probe_problem`)
+    q0 : the start state with the probe's ghost DOF
+    history : the compression's last :class:`~scaledskin.model.friction.FrictionHistory`,
+        or None (a frictionless design: the loop retraces its path but where it snaps)
+    settings : the probe's; a frictional loop takes at least :data:`LOOP_SETTINGS`' cuts
+        and iterations, and steps in the parameter only (no arc length)
+    """
+    friction = FrictionPath.resume(history) if history is not None else None
+    probed, problem = problem_for(friction)
+    if friction is not None:
+        settings = replace(settings, continuation=False,
+                           max_cuts=max(settings.max_cuts, LOOP_SETTINGS.max_cuts),
+                           max_iterations=max(settings.max_iterations,
+                                              LOOP_SETTINGS.max_iterations))
+    targets = np.concatenate([np.linspace(start, stop, steps + 1),
+                              np.linspace(stop, start, steps + 1)[1:]])
+    path = follow_path(problem, q0, targets, settings, progress=progress)
+    points = path.points
+    n, membrane = model.n_dof, model.design.membrane
+    y0 = model.midpoint.position(model.q_ref)[1]
+    states = np.array([p.q for p in points]).reshape(len(points), probed.n_dof)
+    gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)
+    heights = model.midpoint.heights(states[:, :n]) if len(points) else np.zeros(0)
+    return ProbeLoop(
+        delta_T_star=(heights - y0) / membrane.length,
+        F_T_star=gradients[:, n] * membrane.length**2 / membrane.bending_stiffness,
+        energy=np.array([p.evaluation.stored_energy + p.evaluation.probe_energy
+                         for p in points]),
+        work=work_done(probed, states, gradients),
+        dissipated=(np.array(friction.log[:len(points)]) if friction is not None
+                    else np.zeros(len(points))),
+        n_contacts=np.array([p.contacts for p in points], dtype=int),
+        snaps=tuple((b - y0) / membrane.length for b in path.bifurcations),
+        status=path.status, message=path.message, states=tuple(p.q for p in points))

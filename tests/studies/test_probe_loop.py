@@ -1,0 +1,59 @@
+"""A landscape's load cycle (``landscape(..., cycle=True)``, ``studies/probe_loop.py``): the
+probe across and back. Expected from physics, not from the code's output: a frictionless
+skin gives its work back over the loop and dissipates nothing; rubbing scales keep part of
+it, what friction dissipated, and the force on the way back falls below the force on the
+way out."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import scaledskin
+
+pytestmark = pytest.mark.unit
+
+
+def three_scales(mu: float):
+    """Three scales on both faces of the paper's strip (t = 1.5, d = 2 mm): the probe
+    carries it across to the mirrored mode I, the scales touching on the way."""
+    return scaledskin.design_from_dict({
+        "membrane": {"length": 50.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+        "scales": [{"face": "both", "count": 3, "thickness": 1.5, "gap": 2.0,
+                    "contact_modulus": 3000.0, "friction": mu}],
+        "limits": {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}})
+
+
+def test_a_frictionless_loop_goes_back_to_its_start_and_gives_its_work_back():
+    result = scaledskin.landscape(three_scales(0.0), end_shortening_star=0.1, steps=40,
+                                  cycle=True)
+    loop = result.loop
+    assert result.cycle and loop.status == "converged"
+    assert loop.delta_T_star[-1] == pytest.approx(loop.delta_T_star[0], abs=1e-9)
+    assert loop.delta_T_star.min() < -0.2  # across past the mirrored mode I (-0.174)
+    assert result.dissipated_per_cycle == 0.0
+    peak = loop.work.max()
+    # the trapezoid rule's errors cancel as the path retraces its way (1e-3 mid-loop,
+    # where the reactions are stiff along the contacts)
+    assert abs(loop.work[-1]) < 1e-3 * peak
+    assert abs(loop.energy[-1] - loop.energy[0]) < 1e-6 * peak
+    assert loop.n_contacts.max() > 0
+
+
+@pytest.mark.slow
+def test_rubbing_scales_make_the_probe_loop_dissipate():
+    result = scaledskin.landscape(three_scales(0.3), end_shortening_star=0.1, steps=40,
+                                  cycle=True)
+    loop = result.loop
+    assert loop.status == "converged"
+    assert result.dissipated_per_cycle > 0.0
+    # the loop keeps what friction dissipated (the balance's error, the trapezoid rule's
+    # along stiff contacts, measured 5 % of the dissipation at 40 steps)
+    kept = loop.work[-1] - (loop.energy[-1] - loop.energy[0])
+    assert kept == pytest.approx(result.dissipated_per_cycle, rel=0.1)
+    # the work done against friction: the probe pushes harder out than it is pushed back
+    turn = int(np.argmin(loop.delta_T_star))
+    x = 0.5 * (loop.delta_T_star[0] + loop.delta_T_star[turn])
+    out = np.interp(-x, -loop.delta_T_star[:turn + 1], loop.F_T_star[:turn + 1])
+    back = np.interp(x, loop.delta_T_star[turn:], loop.F_T_star[turn:])
+    assert out < back  # F_T pulls toward -y on the way out: more negative out than back
