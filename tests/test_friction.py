@@ -227,3 +227,36 @@ def test_a_pair_rubs_with_the_smaller_coefficient():
         terms, table = _terms(fs, q, FrictionHistory(_state(0.5, 1e-3), {}))
         assert len(terms.keys) == expected
     assert terms.limit[0] == pytest.approx(0.2 * table.force[0])  # the last: min(0.4, 0.2)
+
+
+def test_the_lagged_limits_are_extrapolated_to_the_fixed_point_of_a_steady_contraction():
+    """Aitken's extrapolation (friction._aitken): for a map that contracts by r, L -> a +
+    r L, two plain steps from L0 give its fixed point a / (1 - r) exactly; where the two
+    moves do not contract steadily (a ratio outside (0, AITKEN_RATIO)), the found limit is
+    kept."""
+    from scaledskin.model.friction import AITKEN_RATIO, _aitken
+
+    a, r = 2.0, 0.9
+    l0 = 1.0
+    l1 = a + r * l0
+    l2 = a + r * l1
+    out = _aitken({"c": l0}, {"c": l1}, {"c": l2, "new": 3.0})
+    assert out["c"] == pytest.approx(a / (1 - r), rel=1e-12)
+    assert out["new"] == 3.0  # a contact without a history of moves: as found
+    growing = _aitken({"c": 1.0}, {"c": 2.0}, {"c": 3.0 + AITKEN_RATIO})  # ratio > limit
+    assert growing["c"] == 3.0 + AITKEN_RATIO
+    flipping = _aitken({"c": 1.0}, {"c": 2.0}, {"c": 1.5})  # ratio -0.5
+    assert flipping["c"] == 1.5
+
+
+def test_a_retried_solve_refines_its_limits_plainly():
+    """A solve that starts again from the same accepted state (the last one failed and the
+    step was cut) does not extrapolate its limits; the first solve after a commit does."""
+    path = FrictionPath.start(np.zeros(6))
+    path.solving(np.array([0.0]))
+    assert not path.plain
+    path.solving(np.array([1.0]))  # no commit between: a retry
+    assert path.plain
+    path.commit(np.zeros(6), None)
+    path.solving(np.array([2.0]))
+    assert not path.plain

@@ -43,9 +43,18 @@ Consistent tangent and the step's Newton
     state's normal forces give replace them (:meth:`FrictionPath.refine`, through
     :attr:`scaledskin.solve.problem.Problem.refine`) and Newton goes on, until they agree
     to :data:`LIMIT_TOLERANCE` (the lagged iteration of incremental potential contact,
-    Li et al., SIGGRAPH 2020). Where strong friction makes that fixed point contract
-    slowly (more than :data:`REFINES` refinements), the solve lets each iterate hold its
-    own limits and finishes with the consistent tangent below. The accepted state
+    Li et al., SIGGRAPH 2020). The refinement contracts by about ``mu s_theta /
+    g_theta`` for an imbricated tip (``docs/imbricated.md``, eq. 7's ratio): it slows to a
+    stop at the friction lock. So every second refinement extrapolates the last two to the
+    fixed point (Aitken's, :func:`_aitken`, one ratio for all the contacts; a retried solve
+    after a failed one does not). Measured on the periodic cell
+    (``docs/imbricated.md``): a step near the lock that plain refinement moved by 0.07 %,
+    0.07 %, 0.06 % of a fixed point 0.8 % away is within 3e-5 of it after one
+    extrapolation, and the runs below ``mu_c`` that stopped in the solver just past the
+    friction lock (15 degrees with ``mu = 0.2, 0.3``; 30 with 1.3; 45 with 0.7) now bend
+    to the end. Where the refinements still do not settle (more than :data:`REFINES`),
+    the solve lets each iterate hold its own limits and finishes with the consistent
+    tangent below. The accepted state
     satisfies Coulomb's law at its own normal forces. The limits' dependence on the state
     adds the *coupling* ``dF_t/d(mu F_n) grad g (mu k_n grad delta)^T`` (``g / s0`` in
     stick, ``sign(g)`` in slip; ``k_n`` the normal law's stiffness, ``delta`` the depth
@@ -106,6 +115,8 @@ LIMIT_TOLERANCE = 1e-6
 #: refinements of the held limits after which a solve lets each iterate hold its own
 #: (the consistent tangent's Newton finishes what a slowly contracting fixed point would)
 REFINES = 3
+#: the slowest contraction of the lagged limits that :func:`_aitken` extrapolates
+AITKEN_RATIO = 0.999
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
@@ -357,6 +368,27 @@ class FrictionSet:
         return self.terms(q, table, history, False, frozen).potential
 
 
+def _aitken(before: dict, held: dict, found: dict) -> dict:
+    """The fixed point of the lagged limits ``L -> mu N(L)`` by Aitken's extrapolation:
+    ``held = f(before)``, ``found = f(held)``; with the ratio ``r = (d1 . d0) / (d0 . d0)``
+    of the two moves ``d0 = held - before``, ``d1 = found - held`` over the contacts that
+    have both (one ratio for all: the contacts' limits move together, each normal force
+    bearing on the others'), the fixed point of a map contracting by ``r`` is ``found + r
+    d1 / (1 - r)``. Where ``r`` is not in ``(0, AITKEN_RATIO)`` (no steady contraction)
+    the found limits are kept, as a plain step would."""
+    keys = [k for k in found if k in before and k in held]
+    if not keys:
+        return dict(found)
+    l0, l1, l2 = (np.array([d[k] for k in keys]) for d in (before, held, found))
+    d0, d1 = l1 - l0, l2 - l1
+    norm = float(d0 @ d0)
+    ratio = float(d1 @ d0) / norm if norm > 0.0 else 0.0
+    out = dict(found)
+    if 0.0 < ratio < AITKEN_RATIO:
+        out.update(zip(keys, (l2 + ratio * d1 / (1.0 - ratio)).tolist(), strict=True))
+    return out
+
+
 @dataclass(eq=False)
 class FrictionPath:
     """The friction history of one path, committed state by state: the path follower
@@ -377,6 +409,13 @@ class FrictionPath:
     #: whether solves start lagged, and the refinements this solve has made
     lagging: bool = LAGGED
     refines: int = 0
+    #: the limits held before the last plain refinement (None: the held limits were not
+    #: reached by one), for the extrapolation of :func:`_aitken`
+    before: dict | None = None
+    #: solves started since the last commit, and whether this one refines plainly (a
+    #: retry after a failed solve: the extrapolation may have been what failed)
+    solves_since_commit: int = 0
+    plain: bool = False
 
     @classmethod
     def start(cls, q0: np.ndarray, lagged: bool = LAGGED) -> FrictionPath:
@@ -403,7 +442,11 @@ class FrictionPath:
         whose Coulomb limits start from the last accepted state's (lagged mode)."""
         key = prescribed.tobytes()
         if self.lagging and key != self.solve_key:
-            self.solve_key, self.refines = key, 0
+            # a new solve from the same accepted state: the last one failed (a cut step),
+            # so this one refines without extrapolating (:func:`_aitken`)
+            self.plain = self.solves_since_commit > 0
+            self.solves_since_commit += 1
+            self.solve_key, self.refines, self.before = key, 0, None
             self.lagged = {k: limit for k, (_, limit) in self.history.anchors.items()}
             self.frozen = self.lagged
 
@@ -422,12 +465,17 @@ class FrictionPath:
         if self.refines > REFINES:  # a slow fixed point (strong friction): each iterate
             self.lagged, self.frozen = None, {}  # its own limits, the consistent tangent
             return True
-        self.lagged = dict(self.lagged)
-        self.lagged.update(zip(terms.keys, terms.coulomb.tolist(), strict=True))
+        found = dict(zip(terms.keys, terms.coulomb.tolist(), strict=True))
+        held = dict(self.lagged)
+        if self.before is None or self.plain:  # a plain step: the limits this state gives
+            self.before, self.lagged = held, {**held, **found}
+        else:  # the held limits came by a plain step from ``before``: extrapolate
+            self.before, self.lagged = None, {**held, **_aitken(self.before, held, found)}
         self.frozen = self.lagged
         return True
 
     def commit(self, q: np.ndarray, evaluation) -> None:
+        self.solves_since_commit = 0
         terms = getattr(evaluation, "friction", None)
         if terms is None:
             self.history = FrictionHistory(np.array(q, dtype=float), {},
