@@ -189,3 +189,32 @@ def test_the_cell_consistent_tangent_with_friction_matches_finite_differences(re
                 if da in where and db in where:
                     tangent[where[da], where[db]] += c[a, b]
     np.testing.assert_allclose(tangent, fd, atol=1e-5 * np.abs(tangent).max())
+
+
+def _two_faces(bottom_offset, length=2.0):
+    """Rectangles ``length`` long at a pitch of 4 mm on the top face from x = 1, and on the
+    bottom face the same pitch shifted by ``bottom_offset``."""
+    return scaledskin.design_from_dict({
+        "membrane": {"length": 42.0, "thickness": 1.4, "width": 10.0, "modulus": 4.5},
+        "scales": [
+            {"face": "top", "positions": [1.0 + 4.0 * i for i in range(10)],
+             "length": length, "thickness": 1.0, "contact_modulus": 3000.0},
+            {"face": "bottom", "positions": [1.0 + bottom_offset + 4.0 * i
+                                             for i in range(9)],
+             "length": length, "thickness": 1.0, "contact_modulus": 3000.0}]})
+
+
+def test_the_cell_ends_in_the_widest_bare_stretch_so_no_scale_straddles_them():
+    """Top bases on [1, 2] mod 4, bottom ones on [2.5, 3.5]: bare on [2, 2.5] and on
+    [3.5, 5], the wider, so the cell's ends lie at 4.25 (0.25 mod 4) and each scale lies
+    inside it."""
+    cell = cell_design(_two_faces(1.5, length=1.0))
+    top, bottom = (g.positions[0] for g in cell.scales)
+    assert (top, bottom) == pytest.approx((0.75, 2.25))
+    assert all(g.positions[0] + g.length < cell.membrane.length for g in cell.scales)
+
+
+def test_bases_that_cover_the_whole_pitch_leave_no_place_for_the_cell_to_end():
+    chain = _two_faces(2.0)  # top on [1, 3], bottom on [3, 5]: a valid strip
+    with pytest.raises(DesignError, match="cover the whole pitch"):
+        cell_design(chain)
