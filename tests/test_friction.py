@@ -260,3 +260,13 @@ def test_a_retried_solve_refines_its_limits_plainly():
     path.commit(np.zeros(6), None)
     path.solving(np.array([2.0]))
     assert not path.plain
+
+
+def test_an_extrapolation_never_carries_a_limit_below_zero():
+    """Two contacts contracting together (one ratio, 0.92), the second unloading to 0: the
+    extrapolation would carry both below zero (a negative stick spring), so each keeps
+    the limit found."""
+    from scaledskin.model.friction import _aitken
+
+    out = _aitken({"a": 1.0, "b": 0.1}, {"a": 0.9, "b": 0.05}, {"a": 0.81, "b": 0.0})
+    assert out == {"a": 0.81, "b": 0.0}

@@ -218,3 +218,21 @@ def test_bases_that_cover_the_whole_pitch_leave_no_place_for_the_cell_to_end():
     chain = _two_faces(2.0)  # top on [1, 3], bottom on [3, 5]: a valid strip
     with pytest.raises(DesignError, match="cover the whole pitch"):
         cell_design(chain)
+
+
+def test_a_base_running_past_the_pitch_covers_the_start_of_the_next():
+    """(x0 mod p, length): a base on [3.5, 6.5] at a pitch of 4 covers [0, 2.5] too, so
+    beside a base on [0.5, 1] the bare stretch is [2.5, 3.5], its middle 3.0; a base on
+    [9, 17] at a pitch of 10 leaves only [7, 9] bare."""
+    from scaledskin.model.cell import _widest_gap
+
+    design = chain()
+    assert _widest_gap([(3.5, 3.0), (0.5, 0.5)], 4.0, design) == pytest.approx(3.0)
+    assert _widest_gap([(9.0, 8.0), (1.0, 1.0)], 10.0, design) == pytest.approx(8.0)
+
+
+def test_a_periodic_bend_refuses_a_chain_without_a_place_to_end_before_it_runs():
+    from scaledskin.studies.bend import check_arguments
+
+    with pytest.raises(DesignError, match="cover the whole pitch"):
+        check_arguments(_two_faces(2.0), 0.01, 5, allow_large=True, periodic=True)

@@ -66,6 +66,9 @@ def test_rectangular_scales_bend_the_gap_alone_and_lock_where_it_closes():
     lock = d / ((t + tm / 2) * pitch)
     result = bend(design, to=1.3 * lock, steps=60, periodic=True)
     assert result.periodic and result.pitch == pytest.approx(pitch)
+    # the turns are the cell's: kappa p in all, half at each end
+    np.testing.assert_allclose(result.curvature_star, result.curvature * pitch)
+    np.testing.assert_allclose(result.end_rotation, 0.5 * result.curvature * pitch)
     before = result.curvature < 0.95 * lock
     ei = design.membrane.bending_stiffness
     np.testing.assert_allclose(result.moment[before], ei * result.curvature[before] * pitch / d,

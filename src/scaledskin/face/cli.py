@@ -311,8 +311,10 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path, cyc
     loop = ""
     if result.loop is not None:
         units = design.units
-        loop = (f"; the loop {result.loop.status}, dissipated "
-                f"{result.loop.dissipated_per_cycle:.4g} {units.force} {units.length}")
+        dissipated = result.loop.dissipated_per_cycle
+        loop = f"; the loop {result.loop.status}" + (
+            f", dissipated {dissipated:.4g} {units.force} {units.length}"
+            if dissipated is not None else "")
     click.echo(f"{result.status}{jam}: modes {modes or 'none'}{loop}; "
                f"files in {out}")
     _fail_unless_converged("landscape", result)
@@ -374,7 +376,8 @@ def bend_command(design_file: Path, to: float, steps: int, out: Path, cycle: boo
                + "; locks at " + (f"kappa = {lock:.4g}" if lock is not None else "none")
                + (f"; dissipated {result.dissipated_per_cycle:.4g} {design.units.force} "
                   f"{unit} "
-                  "over the cycle" if cycle else "")
+                  "over the cycle" if cycle and result.dissipated_per_cycle is not None
+                  else "")
                + f"; files in {out}")
     _fail_unless_converged("bending study", result)
 

@@ -399,7 +399,7 @@ def bending_summary(result: BendingResult) -> dict[str, Any]:
         "initial_stiffness_over_EI": k0 / membrane.bending_stiffness if k0 else None,
         "first_contact_kappa": result.first_contact_curvature,
         "locking_kappa": result.locking_curvature,
-        "locking_kappa_star": (result.locking_curvature * membrane.length
+        "locking_kappa_star": (result.locking_curvature * result.turned_length
                                if result.locking_curvature is not None else None),
         "onsets": [{"bodies": list(o["bodies"]), "kappa": o["kappa"]} for o in result.onsets],
         "jam": result.jam,
@@ -522,7 +522,8 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
     """Read back a study saved by :func:`save`: the design, the status, every array exactly
     (from ``states.npz``), the deformed states, and the model rebuilt from the design, so
     the result plots, profiles and saves as the original did. A landscape's start
-    compression is not saved (``start`` is None).
+    compression is not saved (``start`` is None); its load cycle comes back from
+    ``loop.csv``, to the 12 significant digits of the table, without its states.
 
     Parameters
     ----------

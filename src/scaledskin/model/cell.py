@@ -2,8 +2,9 @@
 
 A *chain* is a design whose every scale group repeats at one pitch ``p`` (uniform
 positions, at least two scales). Its cell (:func:`cell_design`) is a membrane ``p`` long
-carrying one scale of each group, the first group's scale centred on the cell (the others
-at their offsets from it, modulo ``p``), straight at rest; :func:`cell_model` builds it
+carrying one scale of each group at its offset modulo ``p``, the cell's ends in the middle
+of the widest bare stretch (a single group's scale centred), straight at rest;
+:func:`cell_model` builds it
 with the right end's position free and the next cell's scales as images
 (:mod:`.periodic`), so that the cell is the endless chain. The cell is not a design a user
 draws: it is one pitch of a slender chain, so the slender-strip check of a design (which
@@ -82,19 +83,26 @@ def cell_design(design: Design) -> Design:
 
 def _widest_gap(bases: list[tuple[float, float]], pitch: float, design: Design) -> float:
     """The middle of the widest bare stretch of the pitch, ``bases`` the scales' ``(x0 mod
-    p, length)`` (length units): where the cell's ends go."""
-    covered = sorted(bases)
+    p, length)`` (length units): where the cell's ends go. The bases and their copies a
+    pitch either side are merged, so that a base running past ``p`` covers the start of
+    the next pitch too."""
+    spans = sorted((x0 + k * pitch, x0 + length + k * pitch)
+                   for x0, length in bases for k in (-1, 0, 1))
+    merged = [list(spans[0])]
+    for a, b in spans[1:]:
+        if a <= merged[-1][1]:
+            merged[-1][1] = max(merged[-1][1], b)
+        else:
+            merged.append([a, b])
     best, where = -1.0, 0.0
-    for k, (x0, length) in enumerate(covered):
-        end = x0 + length
-        reach = max([end] + [a + b for a, b in covered[:k]])  # bases overlapping this one
-        nxt = covered[k + 1][0] if k + 1 < len(covered) else covered[0][0] + pitch
-        if nxt - reach > best:
-            best, where = nxt - reach, 0.5 * (reach + nxt)
+    for (_, a), (b, _) in zip(merged[:-1], merged[1:], strict=True):
+        middle = 0.5 * (a + b)
+        if 0.0 <= middle < pitch and b - a > best:
+            best, where = b - a, middle
     if not best > 2 * MIN_FREE_FRACTION * pitch:
         raise DesignError(f"{design.name or 'the design'}: the scales' bases cover the whole "
                           "pitch, so a periodic cell has nowhere to end; leave a gap")
-    return where % pitch
+    return where
 
 
 def cell_model(design: Design) -> Model:

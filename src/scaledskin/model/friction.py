@@ -182,7 +182,8 @@ class FrictionTerms(NamedTuple):
     ``(A, B)``, the internal force (k, 6), the tangent with the Coulomb limits held
     (k, 6, 6, symmetric: the incremental potential's Hessian) and the ``coupling``
     (k, 6, 6) that the limits' dependence on the normal force adds (the consistent tangent
-    is their sum, not symmetric); the stored stick energy ``energy`` and the incremental
+    is their sum, not symmetric; 12 columns instead of 6 with a periodic cell's images,
+    :mod:`.periodic`); the stored stick energy ``energy`` and the incremental
     ``potential`` (force length); and the state it would leave if accepted: the returned
     anchors, ``slipping`` (k,) bool, the signed tangential force ``force`` (k,), the
     normal force ``normal`` (k,), the Coulomb limit ``limit`` (k,) and the step's
@@ -375,7 +376,8 @@ def _aitken(before: dict, held: dict, found: dict) -> dict:
     have both (one ratio for all: the contacts' limits move together, each normal force
     bearing on the others'), the fixed point of a map contracting by ``r`` is ``found + r
     d1 / (1 - r)``. Where ``r`` is not in ``(0, AITKEN_RATIO)`` (no steady contraction)
-    the found limits are kept, as a plain step would."""
+    the found limits are kept, as a plain step would; so is any limit the extrapolation
+    would make negative."""
     keys = [k for k in found if k in before and k in held]
     if not keys:
         return dict(found)
@@ -385,7 +387,10 @@ def _aitken(before: dict, held: dict, found: dict) -> dict:
     ratio = float(d1 @ d0) / norm if norm > 0.0 else 0.0
     out = dict(found)
     if 0.0 < ratio < AITKEN_RATIO:
-        out.update(zip(keys, (l2 + ratio * d1 / (1.0 - ratio)).tolist(), strict=True))
+        # a contact that unloads faster than the others would be carried below zero: it
+        # keeps its found limit
+        ahead = l2 + ratio * d1 / (1.0 - ratio)
+        out.update(zip(keys, np.where(ahead >= 0.0, ahead, l2).tolist(), strict=True))
     return out
 
 
@@ -475,7 +480,7 @@ class FrictionPath:
         return True
 
     def commit(self, q: np.ndarray, evaluation) -> None:
-        self.solves_since_commit = 0
+        self.solves_since_commit, self.solve_key = 0, b""  # the next solve starts anew
         terms = getattr(evaluation, "friction", None)
         if terms is None:
             self.history = FrictionHistory(np.array(q, dtype=float), {},

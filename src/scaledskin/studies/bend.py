@@ -204,13 +204,20 @@ class BendingResult(EnergyBalance):
         return float(self.model.design.membrane.length) if self.periodic else None
 
     @property
+    def turned_length(self) -> float:
+        """The length the curvature turns: ``L_m``, or a periodic run's pitch (length)."""
+        return self.pitch if self.periodic else float(self.design.membrane.length)
+
+    @property
     def curvature_star(self) -> np.ndarray:
-        """``kappa L_m``, the total turn of the strip (rad)."""
-        return self.curvature * self.design.membrane.length
+        """``kappa L_m``, the total turn of the strip (a periodic run: ``kappa p``, the
+        cell's), rad."""
+        return self.curvature * self.turned_length
 
     @property
     def end_rotation(self) -> np.ndarray:
-        """Each clamp's turn, ``kappa L_m / 2`` (rad)."""
+        """Each clamp's turn (a periodic run: each end of the cell's), ``kappa L_m / 2``
+        (rad)."""
         return 0.5 * self.curvature_star
 
     @property
@@ -239,7 +246,8 @@ class BendingResult(EnergyBalance):
     def onsets(self) -> tuple[dict, ...]:
         """Each pair of contact bodies that touches, with the ``kappa`` of its first
         contact, in the order they meet: ``{"bodies": (a, b), "kappa": ...}`` (indices
-        into ``model.contact_bodies``: the rigid bodies, then the clamp jaws)."""
+        into ``model.contact_bodies``: the rigid bodies, then the clamp jaws; a periodic
+        cell's images of its rigid bodies, in their order, after them)."""
         seen: dict[tuple[int, int], float] = {}
         for kappa, contacts in zip(self.curvature, self.contacts, strict=True):
             for c in contacts or ():
@@ -402,6 +410,7 @@ def check_arguments(design: Design, to: float, steps: int, max_seconds: float | 
     to = number_argument(to, "to")
     if periodic:
         pitch = chain_pitch(design)
+        cell_model(design)  # one pitch, cheap: where the cell ends, and its scales at rest
         if not (np.isfinite(to) and to != 0.0 and abs(to) * pitch <= MAX_CELL_TURN):
             raise StudyArgumentError(
                 f"the final curvature `to` = {to!r} must be a non-zero number with |to| p at "
