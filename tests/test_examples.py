@@ -69,3 +69,17 @@ def test_the_search_example_is_valid():
     spec = load_search(EXAMPLES / "sweeps" / "best_mode_ii.toml")
     assert spec.constraints.min_coverage == 0.8  # the best fig. 10 design's, 1 - 4 * 0.05
     assert set(spec.space) == {"t_star", "d_star"}
+
+
+def test_the_lock_map_example_bends_periodic_chains():
+    """examples/sweeps/imbricated_locks.toml: 5 inclinations x 8 coefficients of a chain
+    whose cell is one pitch of 2 mm, bent periodically to kappa L_m = 5.8 (1.03 times the
+    kinematic lock, 0.1476 1/mm, times L_m = 38: docs/imbricated.md)."""
+    from scaledskin.model.cell import chain_pitch
+    from scaledskin.sweeps.spec import load_sweep
+
+    spec = load_sweep(EXAMPLES / "sweeps" / "imbricated_locks.toml")
+    points = spec.points()
+    assert len(points) == 40 and all(p.error is None for p in points)
+    assert spec.study.kind == "bend" and spec.study.periodic is True
+    assert {chain_pitch(p.design) for p in points} == {2.0}

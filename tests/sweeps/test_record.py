@@ -98,3 +98,24 @@ def test_curves_round_trip_without_pickles():
     for key, value in arrays.items():
         np.testing.assert_array_equal(back[key], value)
     assert unpack_curves(b"") == {}
+
+
+def test_a_periodic_bending_row_is_the_cells_in_units_of_the_strip():
+    """[study] periodic = true: the chain's periodic cell, its lock and final curvature in
+    the study's kappa_star units (times L_m, not the cell's pitch)."""
+    chain = {
+        "membrane": {"length": 14.0, "thickness": 1.0, "width": 10.0, "modulus": 450.0},
+        "scales": [{"face": "top", "positions": [2.75 + 2.0 * i for i in range(5)],
+                    "length": 0.5, "thickness": 0.1, "contact_modulus": 3000.0,
+                    "shape": "imbricated", "inclination": 15.0, "plate_length": 6.0}],
+        "bond": {"kind": "hinge", "hinge_stiffness": 0.5},
+        "mesh": {"elements_per_segment": 2},
+        "limits": {"membrane_strain": float("inf"), "bond_stress_star": float("inf")}}
+    point, task = _task({"scales.friction": [0.2]},
+                        {"kind": "bend", "kappa_star": 2.0, "steps": 60, "periodic": True},
+                        chain)
+    record = compute(task)
+    direct = scaledskin.bend(point.design, to=2.0 / 14.0, steps=60, periodic=True)
+    assert record.row["status"] == str(direct.status)
+    assert record.row["lock_kappa_star"] == pytest.approx(direct.locking_curvature * 14.0)
+    assert record.row["final_kappa_star"] == pytest.approx(2.0)

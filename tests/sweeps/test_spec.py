@@ -97,6 +97,7 @@ def test_the_study_defaults_are_written_out_and_hashed():
     ({"count": [3]}, {"kind": "landscape", "stepz": 3}, "stepz"),
     ({"count": [3]}, {"kind": "bend"}, "needs a non-zero `kappa_star`"),
     ({"count": [3]}, {"kind": "bend", "kappa_star": 1.0, "to_star": 0.1}, "`kappa_star` and"),
+    ({"count": [3]}, {"kind": "landscape", "periodic": True}, "`periodic` belongs"),
     ({"count": [3]}, {"kind": "compress", "to_star": 0.1, "kappa_star": 1.0},
      "belongs to kind = \"bend\""),
     ({}, STUDY, "at least one parameter"),

@@ -107,6 +107,9 @@ def bending_problem(model: Model, friction: FrictionPath | None = None) -> Probl
         return q
 
     units = model.design.units
+    # a periodic cell's membrane is one pitch: its turn is kappa p
+    periodic = model.contact is not None and model.contact.image is not None
+    turned = "kappa p" if periodic else "kappa L_m"
     evaluate_here, energy_here, commit, refine = problem_callables(model, friction)
     return Problem(
         evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
@@ -114,7 +117,7 @@ def bending_problem(model: Model, friction: FrictionPath | None = None) -> Probl
         energy_scale=model.energy_scale, bias=lambda q: imperfection,
         parameter_scale=1.0 / length, compiled=compiled_newton(model),
         describe=lambda t: (f"kappa = {t:.4g} 1/{units.length} "
-                            f"(kappa L_m = {t * length:.4g})"))
+                            f"({turned} = {t * length:.4g})"))
 
 
 def _moments(model: Model, gradients: np.ndarray) -> np.ndarray:

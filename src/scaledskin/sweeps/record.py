@@ -167,7 +167,8 @@ def _compress_row(design: Design, study: dict):
 
 def _bend_row(design: Design, study: dict):
     membrane = design.membrane
-    result = bend(design, to=study["kappa_star"] / membrane.length, steps=study["steps"])
+    result = bend(design, to=study["kappa_star"] / membrane.length, steps=study["steps"],
+                  periodic=bool(study.get("periodic")))
     first, lock, k0 = (result.first_contact_curvature, result.locking_curvature,
                        result.initial_stiffness)
     row = {
@@ -176,11 +177,12 @@ def _bend_row(design: Design, study: dict):
         "first_contact_kappa_star": _number(first * membrane.length) if first else None,
         "lock_kappa_star": _number(lock * membrane.length) if lock else None,
         "stiffness_star": _number(k0 / membrane.bending_stiffness) if k0 else None,
-        "final_kappa_star": (_number(result.curvature_star[-1]) if len(result.curvature)
-                             else None),
+        "final_kappa_star": (_number(result.curvature[-1] * membrane.length)
+                             if len(result.curvature) else None),
         "max_contacts": int(result.n_contacts.max()) if len(result.n_contacts) else 0,
     }
-    curves = {"kappa_star": result.curvature_star, "M_star": result.moment_star,
+    # kappa times L_m, as the study's kappa_star (a periodic run's own is times its pitch)
+    curves = {"kappa_star": result.curvature * membrane.length, "M_star": result.moment_star,
               "energy": result.energy, "n_contacts": result.n_contacts}
     return row, curves
 

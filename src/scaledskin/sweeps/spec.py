@@ -206,7 +206,9 @@ class StudySpec(_Strict):
     ``landscape``: ``end_shortening_star`` (``delta_L / L_m`` held), ``steps`` (probe steps),
     ``reach``. ``compress``: ``to_star`` (final ``delta_L / L_m``), ``steps``. ``bend``:
     ``kappa_star`` (the final mean curvature times ``L_m``, signed: positive puts the top
-    face on the intrados), ``steps``."""
+    face on the intrados), ``steps``, and ``periodic = true`` to bend the endless chain a
+    design is a stretch of by its periodic cell (``bend(..., periodic=True)``; the rows'
+    curvatures stay times ``L_m``)."""
 
     kind: Literal["landscape", "compress", "bend"]
     end_shortening_star: Annotated[float, Field(gt=0, lt=0.5)] | None = None
@@ -214,16 +216,22 @@ class StudySpec(_Strict):
     kappa_star: Annotated[float, Field(ge=-MAX_TURN, le=MAX_TURN)] | None = None
     steps: Annotated[int, Field(ge=1, le=100_000)] | None = None
     reach: Annotated[float, Field(gt=1.0, le=3.0)] | None = None
+    periodic: bool | None = None
 
     def resolved(self) -> StudySpec:
         """The same study with every default written out (what the design id hashes)."""
         if self.kind == "bend":
             if (self.to_star, self.end_shortening_star, self.reach) != (None, None, None):
-                raise SweepError("[study] kind = \"bend\" takes `kappa_star` and `steps` only")
+                raise SweepError("[study] kind = \"bend\" takes `kappa_star` and `steps` only "
+                                 "(and `periodic`)")
             if not self.kappa_star:
                 raise SweepError("[study] kind = \"bend\" needs a non-zero `kappa_star` (the "
                                  "final mean curvature times L_m)")
-            return StudySpec(kind="bend", kappa_star=self.kappa_star, steps=self.steps or 100)
+            return StudySpec(kind="bend", kappa_star=self.kappa_star, steps=self.steps or 100,
+                             periodic=True if self.periodic else None)
+        if self.periodic is not None:
+            raise SweepError(f"[study] `periodic` belongs to kind = \"bend\", not "
+                             f"{self.kind!r}")
         if self.kappa_star is not None:
             raise SweepError(f"[study] `kappa_star` belongs to kind = \"bend\", not "
                              f"{self.kind!r}")
