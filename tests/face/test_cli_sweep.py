@@ -138,3 +138,17 @@ def test_an_empty_store_says_so(tmp_path):
     open_store(tmp_path / "e.sqlite", create=True).close()
     result = run("table", tmp_path / "e.sqlite")
     assert result.exit_code == 0 and "holds no design yet" in result.output
+
+
+def test_a_store_of_bending_runs_maps_where_the_designs_lock(tmp_path):
+    """Two gaps of the base's two-faced strip bent until both lock: the intrados's four
+    gaps close at kappa L_m = 4 d / (t + t_m / 2) = 1.48 and 2.22 (t = 2, t_m = 1.4, d = 1
+    and 1.5 mm), below the 3.0 asked; the map colours each by its lock."""
+    bend = write_sweep(tmp_path, "d_star = [0.02, 0.03]\ncount = [3]\n", name="b",
+                       study='[study]\nkind = "bend"\nkappa_star = 3.0\nsteps = 60\n')
+    bstore = tmp_path / "b.sqlite"
+    assert run("sweep", bend, "--out", bstore, "--workers", 0, "--quiet").exit_code == 0
+    drawn = run("map", bstore, "--x", "d_star", "--y", "count", "--out", tmp_path / "l.png")
+    assert drawn.exit_code == 0, drawn.output
+    assert "2 bent designs (locked 2)" in drawn.output
+    assert (tmp_path / "l.png").read_bytes()[:8] == PNG_MAGIC

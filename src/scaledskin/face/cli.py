@@ -657,8 +657,9 @@ def table_command(store: Path, fmt: str, out: Path | None) -> None:
 @click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
               help="the figure (PNG)")
 def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> None:
-    """Draw the mode II stability map of STORE over two of its parameters."""
-    from .maps import map_class, stability_map
+    """Draw the mode II stability map of STORE over two of its parameters (a store of
+    bending runs: where each design locks)."""
+    from .maps import lock_class, lock_map, map_class, stability_map
 
     _writable(out, (".png", ".pdf", ".svg"))
     with _open(store) as db:
@@ -669,8 +670,20 @@ def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> No
     if not records:
         _fail(f"{store}: the store holds no design yet")
     if not any(r.get("kind") == "landscape" for r in records):
-        _fail(f"{store}: the map shows mode II's stability, from landscapes; this store holds "
-              "compressions only (use `scaledskin table`)")
+        if not any(r.get("kind") == "bend" for r in records):
+            _fail(f"{store}: the map shows mode II's stability, from landscapes, or where "
+                  "bent designs lock; this store holds compressions only (use `scaledskin "
+                  "table`)")
+        bent = [r for r in records if r.get("kind") == "bend"]
+        try:
+            lock_map(bent, x, y, out, facet=facet, length=length,
+                     title=f"where the skin locks, {len(bent)} designs")
+        except KeyError as exc:
+            _fail(str(exc.args[0]))
+        counts = Counter(lock_class(r) for r in bent)
+        shown = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+        click.echo(f"{len(bent)} bent designs ({shown}); map: {out}")
+        return
     try:
         stability_map(records, x, y, out, facet=facet, length=length,
                       title=f"mode II stability, {len(records)} designs")

@@ -12,7 +12,8 @@ import numpy as np
 
 from . import plot
 
-__all__ = ["StoredLandscape", "map_class", "show_design", "stability_map"]
+__all__ = ["StoredLandscape", "lock_class", "lock_map", "map_class", "show_design",
+           "stability_map"]
 
 #: map classes: label, marker, colour (stable II is coloured by its barrier instead)
 _CLASSES = {
@@ -51,6 +52,8 @@ AXES = {
     "contact_modulus": "contact modulus E_ct (MPa)",
     "curvature_star": r"imperfection $\kappa^* = \kappa L_m$",
     "slant": "slant of the scales' side faces (degrees)",
+    "scales.inclination": "plates' inclination (degrees)",
+    "scales.friction": r"coefficient of friction $\mu$",
 }
 
 
@@ -116,6 +119,86 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
                bbox_to_anchor=(0.5, -0.06), frameon=False)
     if scatter is not None:
         fig.colorbar(scatter, ax=list(axes[0]), label="mode II barrier (U0)", shrink=0.9)
+    if facet and title:
+        fig.suptitle(plot.plain(title), fontsize=10)
+    from .io import atomic
+
+    with atomic(Path(path)) as partial:
+        fig.savefig(partial, dpi=130, bbox_inches="tight",
+                    format=Path(path).suffix.lstrip(".") or "png")
+    return path
+
+
+def lock_class(record: dict) -> str:
+    """A bending row's class on the lock map: ``locked`` (a lock found, the run to its
+    end or jammed), ``stopped`` (a lock found, then the run stopped in the solver), ``no
+    lock``, or ``failed``."""
+    lock = record.get("lock_kappa_star")
+    status = record.get("status")
+    if lock is not None:
+        return "locked" if status in ("converged", "jammed") else "stopped"
+    return "no lock" if status in ("converged", "jammed") else "failed"
+
+
+def lock_map(records: list[dict], x: str, y: str, path: Path, facet: str | None = None,
+             title: str | None = None, length: str = "mm") -> Path:
+    """The bending rows of a store over two parameters, one panel per value of ``facet``:
+    coloured by the locking curvature ``kappa L_m`` (:attr:`scaledskin.BendingResult.
+    locking_curvature` times ``L_m``), a red edge where the run stopped in the solver
+    after its lock, open where it did not lock, a cross where it failed.
+
+    Raises
+    ------
+    KeyError
+        A named parameter is varied by no bending row of ``records``.
+    """
+    records = [r for r in records if r.get("kind") == "bend"]
+    known = sorted({k for r in records for k in r.get("params", {})})
+    for name in (x, y) + ((facet,) if facet else ()):
+        if name not in known:
+            raise KeyError(f"no bending design has the parameter `{name}`; the store varies "
+                           f"{', '.join(known) or 'nothing'}")
+    records = [r for r in records if x in r["params"] and y in r["params"]
+               and (facet is None or facet in r["params"])]
+    facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
+    fig, axes = plot.new_figure((4.2 * len(facets) + 1.2, 4.0), 1, len(facets),
+                                squeeze=False, sharey=True)
+    locks = [r["lock_kappa_star"] for r in records if r.get("lock_kappa_star") is not None]
+    low, high = (min(locks), max(locks)) if locks else (0.0, 1.0)
+    scatter = None
+    for ax, value in zip(axes[0], facets, strict=True):
+        chosen = [r for r in records if facet is None or r.get(facet) == value]
+        for cls, edge in (("locked", "k"), ("stopped", "C3")):
+            pts = [r for r in chosen if lock_class(r) == cls]
+            if pts:
+                scatter = ax.scatter([r[x] for r in pts], [r[y] for r in pts], marker="o",
+                                     c=[r["lock_kappa_star"] for r in pts], cmap="viridis",
+                                     vmin=low, vmax=high, s=70, edgecolors=edge,
+                                     linewidths=0.6 if cls == "locked" else 1.8,
+                                     label=("locked" if cls == "locked" else
+                                            "locked, then stopped in the solver"))
+        for cls, marker, label in (("no lock", "o", "no lock within the run"),
+                                   ("failed", "x", "failed / invalid")):
+            pts = [(r[x], r[y]) for r in chosen if lock_class(r) == cls]
+            if pts:
+                ax.scatter(*zip(*pts, strict=True), marker=marker, s=50, label=label,
+                           facecolors="none" if marker == "o" else "k", edgecolors="k")
+        ax.set_xlabel(axis_label(x, length))
+        ax.set_title(plot.plain(f"{facet} = {value}") if facet else
+                     (plot.plain(title) if title else "where the skin locks"), fontsize=10)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel(axis_label(y, length))
+    handles, labels = [], []
+    for ax in axes[0]:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels),
+               bbox_to_anchor=(0.5, -0.06), frameon=False)
+    if scatter is not None:
+        fig.colorbar(scatter, ax=list(axes[0]), label=r"locking curvature $\kappa L_m$",
+                     shrink=0.9)
     if facet and title:
         fig.suptitle(plot.plain(title), fontsize=10)
     from .io import atomic
