@@ -669,29 +669,24 @@ def map_command(store: Path, x: str, y: str, facet: str | None, out: Path) -> No
     length = (designs[0].get("units") or {}).get("length", "mm") if designs else "mm"
     if not records:
         _fail(f"{store}: the store holds no design yet")
-    if not any(r.get("kind") == "landscape" for r in records):
-        if not any(r.get("kind") == "bend" for r in records):
-            _fail(f"{store}: the map shows mode II's stability, from landscapes, or where "
-                  "bent designs lock; this store holds compressions only (use `scaledskin "
-                  "table`)")
-        bent = [r for r in records if r.get("kind") == "bend"]
-        try:
-            lock_map(bent, x, y, out, facet=facet, length=length,
-                     title=f"where the skin locks, {len(bent)} designs")
-        except KeyError as exc:
-            _fail(str(exc.args[0]))
-        counts = Counter(lock_class(r) for r in bent)
-        shown = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
-        click.echo(f"{len(bent)} bent designs ({shown}); map: {out}")
-        return
+    if any(r.get("kind") == "landscape" for r in records):
+        draw, classify, noun = stability_map, map_class, "designs"
+        title = f"mode II stability, {len(records)} designs"
+    elif any(r.get("kind") == "bend" for r in records):
+        records = [r for r in records if r.get("kind") == "bend"]
+        draw, classify, noun = lock_map, lock_class, "bent designs"
+        title = f"where the skin locks, {len(records)} designs"
+    else:
+        _fail(f"{store}: the map shows mode II's stability, from landscapes, or where "
+              "bent designs lock; this store holds compressions only (use `scaledskin "
+              "table`)")
     try:
-        stability_map(records, x, y, out, facet=facet, length=length,
-                      title=f"mode II stability, {len(records)} designs")
+        draw(records, x, y, out, facet=facet, length=length, title=title)
     except KeyError as exc:
         _fail(str(exc.args[0]))
-    counts = Counter(map_class(r) for r in records)
+    counts = Counter(classify(r) for r in records)
     shown = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
-    click.echo(f"{len(records)} designs ({shown}); map: {out}")
+    click.echo(f"{len(records)} {noun} ({shown}); map: {out}")
 
 
 @main.command("show")

@@ -63,6 +63,55 @@ def axis_label(name: str, length: str = "mm") -> str:
     return known.format(length=length) if known else plot.plain(name)
 
 
+def _panels(records: list[dict], x: str, y: str, facet: str | None, what: str):
+    """The designs that have both axes (a store may hold several sweeps), the facet
+    values, and a figure of one panel per value; raises ``KeyError`` naming a parameter no
+    design of ``records`` (``what`` says which designs) varies."""
+    known = sorted({k for r in records for k in r.get("params", {})})
+    for name in (x, y) + ((facet,) if facet else ()):
+        if name not in known:
+            raise KeyError(f"no {what} has the parameter `{name}`; the store varies "
+                           f"{', '.join(known) or 'nothing'}")
+    records = [r for r in records if x in r["params"] and y in r["params"]
+               and (facet is None or facet in r["params"])]
+    facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
+    fig, axes = plot.new_figure((4.2 * len(facets) + 1.2, 4.0), 1, len(facets),
+                                squeeze=False, sharey=True)
+    return records, facets, fig, axes
+
+
+def _label_panel(ax, x: str, length: str, facet, value, title, default: str) -> None:
+    ax.set_xlabel(axis_label(x, length))
+    ax.set_title(plot.plain(f"{facet} = {value}") if facet else
+                 (plot.plain(title) if title else default), fontsize=10)
+    ax.grid(alpha=0.3)
+
+
+def _finish(fig, axes, y: str, length: str, scatter, colour: str, facet, title,
+            path: Path) -> Path:
+    """The y label, one legend under the panels (each label once), the colour bar of
+    ``scatter`` (labelled ``colour``), the title; the figure written atomically."""
+    axes[0][0].set_ylabel(axis_label(y, length))
+    handles, labels = [], []
+    for ax in axes[0]:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels),
+               bbox_to_anchor=(0.5, -0.06), frameon=False)
+    if scatter is not None:
+        fig.colorbar(scatter, ax=list(axes[0]), label=colour, shrink=0.9)
+    if facet and title:
+        fig.suptitle(plot.plain(title), fontsize=10)
+    from .io import atomic
+
+    with atomic(Path(path)) as partial:
+        fig.savefig(partial, dpi=130, bbox_inches="tight",
+                    format=Path(path).suffix.lstrip(".") or "png")
+    return path
+
+
 def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | None = None,
                   title: str | None = None, length: str = "mm") -> Path:
     """Scatter of the designs over two parameters, one panel per value of ``facet``:
@@ -75,17 +124,7 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
         A named parameter is varied by no design of ``records`` (each a row with its
         ``params``).
     """
-    known = sorted({k for r in records for k in r.get("params", {})})
-    for name in (x, y) + ((facet,) if facet else ()):
-        if name not in known:
-            raise KeyError(f"no design has the parameter `{name}`; the store varies "
-                           f"{', '.join(known) or 'nothing'}")
-    # a store may hold several sweeps: draw the designs that have both axes
-    records = [r for r in records if x in r["params"] and y in r["params"]
-               and (facet is None or facet in r["params"])]
-    facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
-    fig, axes = plot.new_figure((4.2 * len(facets) + 1.2, 4.0), 1, len(facets),
-                                squeeze=False, sharey=True)
+    records, facets, fig, axes = _panels(records, x, y, facet, "design")
     barriers = [r["ii_barrier"] for r in records if map_class(r) == "stable"
                 and r.get("ii_barrier") is not None]
     vmax = max(barriers) if barriers else 1.0
@@ -103,30 +142,8 @@ def stability_map(records: list[dict], x: str, y: str, path: Path, facet: str | 
                                  c=[r.get("ii_barrier") or 0.0 for r in stable], cmap="viridis",
                                  vmin=0.0, vmax=vmax, s=60, edgecolors="k", linewidths=0.5,
                                  label="II stable")
-        ax.set_xlabel(axis_label(x, length))
-        ax.set_title(plot.plain(f"{facet} = {value}") if facet else
-                     (plot.plain(title) if title else "mode II stability"),
-                     fontsize=10)
-        ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel(axis_label(y, length))
-    handles, labels = [], []
-    for ax in axes[0]:
-        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels),
-               bbox_to_anchor=(0.5, -0.06), frameon=False)
-    if scatter is not None:
-        fig.colorbar(scatter, ax=list(axes[0]), label="mode II barrier (U0)", shrink=0.9)
-    if facet and title:
-        fig.suptitle(plot.plain(title), fontsize=10)
-    from .io import atomic
-
-    with atomic(Path(path)) as partial:
-        fig.savefig(partial, dpi=130, bbox_inches="tight",
-                    format=Path(path).suffix.lstrip(".") or "png")
-    return path
+        _label_panel(ax, x, length, facet, value, title, "mode II stability")
+    return _finish(fig, axes, y, length, scatter, "mode II barrier (U0)", facet, title, path)
 
 
 def lock_class(record: dict) -> str:
@@ -152,17 +169,8 @@ def lock_map(records: list[dict], x: str, y: str, path: Path, facet: str | None 
     KeyError
         A named parameter is varied by no bending row of ``records``.
     """
-    records = [r for r in records if r.get("kind") == "bend"]
-    known = sorted({k for r in records for k in r.get("params", {})})
-    for name in (x, y) + ((facet,) if facet else ()):
-        if name not in known:
-            raise KeyError(f"no bending design has the parameter `{name}`; the store varies "
-                           f"{', '.join(known) or 'nothing'}")
-    records = [r for r in records if x in r["params"] and y in r["params"]
-               and (facet is None or facet in r["params"])]
-    facets = (sorted({r.get(facet) for r in records}, key=_order) if facet else [None])
-    fig, axes = plot.new_figure((4.2 * len(facets) + 1.2, 4.0), 1, len(facets),
-                                squeeze=False, sharey=True)
+    records, facets, fig, axes = _panels([r for r in records if r.get("kind") == "bend"],
+                                         x, y, facet, "bending design")
     locks = [r["lock_kappa_star"] for r in records if r.get("lock_kappa_star") is not None]
     low, high = (min(locks), max(locks)) if locks else (0.0, 1.0)
     scatter = None
@@ -183,30 +191,9 @@ def lock_map(records: list[dict], x: str, y: str, path: Path, facet: str | None 
             if pts:
                 ax.scatter(*zip(*pts, strict=True), marker=marker, s=50, label=label,
                            facecolors="none" if marker == "o" else "k", edgecolors="k")
-        ax.set_xlabel(axis_label(x, length))
-        ax.set_title(plot.plain(f"{facet} = {value}") if facet else
-                     (plot.plain(title) if title else "where the skin locks"), fontsize=10)
-        ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel(axis_label(y, length))
-    handles, labels = [], []
-    for ax in axes[0]:
-        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels),
-               bbox_to_anchor=(0.5, -0.06), frameon=False)
-    if scatter is not None:
-        fig.colorbar(scatter, ax=list(axes[0]), label=r"locking curvature $\kappa L_m$",
-                     shrink=0.9)
-    if facet and title:
-        fig.suptitle(plot.plain(title), fontsize=10)
-    from .io import atomic
-
-    with atomic(Path(path)) as partial:
-        fig.savefig(partial, dpi=130, bbox_inches="tight",
-                    format=Path(path).suffix.lstrip(".") or "png")
-    return path
+        _label_panel(ax, x, length, facet, value, title, "where the skin locks")
+    return _finish(fig, axes, y, length, scatter, r"locking curvature $\kappa L_m$", facet,
+                   title, path)
 
 
 @dataclass(frozen=True)
