@@ -472,6 +472,9 @@ def test_a_cycle_loads_unloads_and_reports_its_dissipation(tmp_path):
     assert "over the cycle" in pressed.output
     summary = json.loads((tmp_path / "compress" / "summary.json").read_text())
     assert summary["study"]["cycle"] is True and summary["dissipated_per_cycle"] == 0.0
+    assert summary["work_quadrature"] == "adaptive" and summary["released_per_cycle"] == 0.0
+    back = scaledskin.load_result(tmp_path / "compress")
+    assert back.work_quadrature == "adaptive" and back.released_column.shape == back.work.shape
 
 
 def test_periodic_bends_the_endless_chain_by_its_cell_and_reads_back(tmp_path):
@@ -520,3 +523,11 @@ def test_a_landscape_cycle_writes_its_loop_and_reads_it_back(tmp_path):
     back = scaledskin.load_result(folder)
     assert back.cycle and len(back.loop.work) == summary["loop"]["states"]
     assert back.loop.work[-1] == pytest.approx(summary["loop"]["work_per_cycle"], rel=1e-9)
+    # the loop's work integrated between its states, the energy its snaps released (the
+    # line, the summary, loop.csv's R read back)
+    assert summary["loop"]["work_quadrature"] == back.loop.work_quadrature == "adaptive"
+    assert "in snaps" in probed.output and summary["loop"]["jumps"]
+    assert back.loop.released_per_cycle == pytest.approx(
+        summary["loop"]["released_per_cycle"], rel=1e-9)
+    assert back.loop.jumps == tuple((j["delta_T_star"], j["released"])
+                                    for j in summary["loop"]["jumps"])

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.integrate import cumulative_trapezoid
 
 import scaledskin
 from scaledskin.studies.compression import compress
@@ -23,18 +24,33 @@ def _six_scales(friction: float = 0.0):
 
 def test_a_compression_cycle_gives_its_work_back_without_friction():
     """Compressed past buckling and released: an elastic skin returns to its reference
-    state, the work done on it returns to zero and W = U - U_0 at every state, to the
-    trapezoid rule's error: the force kinks at the buckling load inside the third step,
-    where the rule is first order (1.1e-3 of the peak work measured at 20 steps); the
-    error cancels over the cycle, which the path retraces."""
+    state, the work done on it returns to zero and W = U - U_0 at every state (no jump: the
+    buckling of a perfect strip is a pitchfork, whose branches meet at F_cr). A cycle's
+    work is integrated between its states (``work_quadrature`` "adaptive"): the trapezoid
+    rule over the states was first order at the force's kinks, the buckling load inside
+    the third step and the first contact (1.1e-3 of the peak work at 20 steps)."""
     result = compress(_six_scales(), to=1.0, steps=20, cycle=True)
     assert result.cycle and result.end_shortening[-1] == 0.0
-    assert result.dissipated_per_cycle == 0.0
+    assert result.work_quadrature == "adaptive"
+    assert result.dissipated_per_cycle == 0.0 and result.released_per_cycle == 0.0
+    assert result.jumps == ()
     peak = result.work.max()
     assert peak > 0.0
     assert abs(result.work[-1]) < 1e-9 * peak
-    assert np.abs(result.energy_balance).max() < 2e-3 * peak
+    assert np.abs(result.energy_balance).max() < 1e-6 * peak
     assert abs(result.energy[-1] - result.energy[0]) < 1e-9 * peak
+    # the trapezoid rule over the same states, the balance's value before
+    trapezoid = cumulative_trapezoid(result.force, result.end_shortening, initial=0.0)
+    assert np.abs(trapezoid - (result.energy - result.energy[0])).max() > 1e-4 * peak
+
+
+def test_a_compression_without_cycle_keeps_the_trapezoid_rule():
+    """One way, the work is the trapezoid rule's over the states (a sweep's compressions
+    pay for no sub-state): the same states, the balance within its first-order error."""
+    result = compress(_six_scales(), to=1.0, steps=20)
+    assert result.work_quadrature == "trapezoid" and not result.released_column.any()
+    peak = result.work.max()
+    assert np.abs(result.energy_balance).max() < 2e-3 * peak
 
 
 def test_under_a_dead_load_the_work_is_the_loads_and_the_energy_the_skins():

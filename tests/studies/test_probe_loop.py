@@ -33,11 +33,17 @@ def test_a_frictionless_loop_goes_back_to_its_start_and_gives_its_work_back():
     assert loop.delta_T_star.min() < -0.2  # across past the mirrored mode I (-0.174)
     assert result.dissipated_per_cycle == 0.0
     peak = loop.work.max()
-    # the trapezoid rule's errors cancel as the path retraces its way (1e-3 mid-loop,
-    # where the reactions are stiff along the contacts)
-    assert abs(loop.work[-1]) < 1e-3 * peak
     assert abs(loop.energy[-1] - loop.energy[0]) < 1e-6 * peak
     assert loop.n_contacts.max() > 0
+    # the loop's work is integrated between its states: W = U - U_0 + R at every state,
+    # R the energy released where the path jumps at one position of the probe (a snap
+    # from a lost branch, released at fixed displacement, so never negative); over the
+    # loop the skin keeps nothing, and the work done is what the jumps released
+    assert loop.work_quadrature == "adaptive"
+    assert np.abs(loop.energy_balance).max() < 1e-6 * peak
+    assert loop.jumps and all(released > 0.0 for _, released in loop.jumps)
+    assert loop.work[-1] == pytest.approx(loop.released_per_cycle, abs=1e-6 * peak)
+    assert loop.released_per_cycle > 0.0
 
 
 @pytest.mark.slow

@@ -40,6 +40,15 @@ def _fail(message: str, code: int = 2) -> None:
 EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL, EXIT_OUTPUT, EXIT_INTERRUPTED = 1, 2, 3, 4, 130
 
 
+def _cycle_energy(result, force: str, length: str) -> str:
+    """A load cycle's energies for the closing line: what friction dissipated, and what
+    the path's jumps released where the work was integrated between the states."""
+    released = result.released_per_cycle
+    return (f"; dissipated {result.dissipated_per_cycle:.4g} {force} {length}"
+            + (f", released {released:.4g} {force} {length} in snaps" if released else "")
+            + " over the cycle")
+
+
 def _fail_unless_converged(study: str, result) -> None:
     """Exit by the result's status (``str()``: a string or a ``str``-valued enum):
     ``converged`` 0; ``jammed`` 0 too, with a note (a verdict on the design, not a
@@ -261,8 +270,7 @@ def compress_command(design_file: Path, to: float, control: str, steps: int, out
         + (f"{f_cr:.6g}" if f_cr is not None else "not reached")
         + f"; mode {result.mode or '-'}; first contact at "
         + (f"delta_L = {first:.4g}" if first is not None else "none")
-        + (f"; dissipated {result.dissipated_per_cycle:.4g} {design.units.force} "
-           f"{design.units.length} over the cycle" if cycle else "")
+        + (_cycle_energy(result, design.units.force, design.units.length) if cycle else "")
         + f"; files in {out}"
     )
     for warning in result.warnings:
@@ -311,10 +319,10 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path, cyc
     loop = ""
     if result.loop is not None:
         units = design.units
-        dissipated = result.loop.dissipated_per_cycle
         loop = f"; the loop {result.loop.status}" + (
-            f", dissipated {dissipated:.4g} {units.force} {units.length}"
-            if dissipated is not None else "")
+            _cycle_energy(result.loop, units.force, units.length).replace(";", ",", 1)
+            .removesuffix(" over the cycle")
+            if result.loop.dissipated_per_cycle is not None else "")
     click.echo(f"{result.status}{jam}: modes {modes or 'none'}{loop}; "
                f"files in {out}")
     _fail_unless_converged("landscape", result)
@@ -374,10 +382,8 @@ def bend_command(design_file: Path, to: float, steps: int, out: Path, cycle: boo
     click.echo(f"{result.status}{cell}: {reached}; first contact at "
                + (f"kappa = {first:.4g}" if first is not None else "none")
                + "; locks at " + (f"kappa = {lock:.4g}" if lock is not None else "none")
-               + (f"; dissipated {result.dissipated_per_cycle:.4g} {design.units.force} "
-                  f"{unit} "
-                  "over the cycle" if cycle and result.dissipated_per_cycle is not None
-                  else "")
+               + (_cycle_energy(result, design.units.force, unit)
+                  if cycle and result.dissipated_per_cycle is not None else "")
                + f"; files in {out}")
     _fail_unless_converged("bending study", result)
 

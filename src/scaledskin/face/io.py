@@ -241,11 +241,15 @@ def _tables(result, directory: Path, table: str, parameter: str) -> list[Path]:
 
 
 def _energy_summary(result) -> dict[str, Any]:
-    """A study's energy balance in its summary: the energy a load cycle dissipated (None:
-    no cycle) and the largest residual of ``W - (U - U_0) - D`` over its states."""
+    """A study's energy balance in its summary: the energy a load cycle dissipated and
+    the energy its jumps released (None: no cycle), the largest residual of
+    ``W - (U - U_0) - D - R`` over its states, how the work was integrated and the jumps."""
     return {"dissipated_per_cycle": result.dissipated_per_cycle,
+            "released_per_cycle": result.released_per_cycle,
             "max_energy_balance": (float(np.abs(result.energy_balance).max())
-                                   if len(result.energy) else None)}
+                                   if len(result.energy) else None),
+            "work_quadrature": result.work_quadrature,
+            "jumps": [{"at": float(t), "released": float(r)} for t, r in result.jumps]}
 
 
 def compression_summary(result: CompressionResult) -> dict[str, Any]:
@@ -472,6 +476,10 @@ def _loop_summary(loop) -> dict[str, Any]:
     return {"loop": {"status": str(loop.status), "message": loop.message,
                      "states": len(loop.work),
                      "dissipated_per_cycle": loop.dissipated_per_cycle,
+                     "released_per_cycle": loop.released_per_cycle,
+                     "work_quadrature": loop.work_quadrature,
+                     "jumps": [{"delta_T_star": float(t), "released": float(r)}
+                               for t, r in loop.jumps],
                      "work_per_cycle": float(loop.work[-1]) if len(loop.work) else None,
                      "max_energy_balance": (float(np.abs(balance).max()) if len(balance)
                                             else None),
@@ -593,7 +601,8 @@ def load_result(directory: str | Path) -> CompressionResult | LandscapeResult:
             n_contacts=arrays["n_contacts"], stable=arrays["stable"].astype(bool),
             iterations=arrays["iterations"], states=states, contacts=contacts,
             membrane_strain=arrays["membrane_strain"],
-            **_balance_arrays(arrays, study, len(states)), status=status, message=message,
+            **_balance_arrays(arrays, study, summary, len(states)), status=status,
+            message=message,
             cuts=int(summary.get("step_cuts", 0)),
             bifurcations=tuple(summary.get("bifurcations_delta_L", ())),
             folds=tuple(summary.get("folds", ())),
@@ -628,16 +637,23 @@ def _read_loop(directory: Path, summary: dict):
     return ProbeLoop(
         delta_T_star=table["delta_T_star"], F_T_star=table["F_T_star"], energy=table["U"],
         work=table["W"], dissipated=table["D"], n_contacts=table["n_contacts"].astype(int),
+        released=(table["R"] if "R" in table.dtype.names else np.zeros(len(table))),
+        jumps=tuple((j["delta_T_star"], j["released"]) for j in saved.get("jumps", ())),
+        work_quadrature=saved.get("work_quadrature", "trapezoid"),
         snaps=tuple(saved.get("snaps", ())), status=Status(saved["status"]),
         message=saved.get("message") or "")
 
 
-def _balance_arrays(arrays, study, n: int) -> dict:
-    """A saved study's energy balance: ``work``, ``dissipated`` (zeros for files written
-    before they were) and ``cycle``."""
+def _balance_arrays(arrays, study, summary, n: int) -> dict:
+    """A saved study's energy balance: ``work``, ``dissipated``, ``released`` (zeros for
+    files written before they were), ``cycle``, and from the ``summary`` how the work was
+    integrated and the jumps."""
     return {"work": arrays["W"] if "W" in arrays else np.zeros(n),
             "dissipated": arrays["D"] if "D" in arrays else np.zeros(n),
-            "cycle": bool(study.get("cycle", False))}
+            "released": arrays["R"] if "R" in arrays else np.zeros(n),
+            "cycle": bool(study.get("cycle", False)),
+            "work_quadrature": summary.get("work_quadrature", "trapezoid"),
+            "jumps": tuple((j["at"], j["released"]) for j in summary.get("jumps", ()))}
 
 
 def _bending_result(design, model, summary, arrays, states, contacts, status, message,
@@ -655,7 +671,7 @@ def _bending_result(design, model, summary, arrays, states, contacts, status, me
         n_contacts=arrays["n_contacts"], stable=arrays["stable"].astype(bool),
         iterations=arrays["iterations"], scale_rotation=turn, relative_rotation=relative,
         states=states, contacts=contacts, membrane_strain=arrays["membrane_strain"],
-        **_balance_arrays(arrays, study, len(states)),
+        **_balance_arrays(arrays, study, summary, len(states)),
         status=status, message=message, cuts=int(summary.get("step_cuts", 0)),
         jam=summary.get("jam"), requested_to=float(study["to"]),
         requested_steps=int(study["steps"]), lock_stiffening=float(study["lock_stiffening"]),

@@ -57,7 +57,7 @@ from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import check_max_seconds, number_argument, steps_argument
 from .compression import compiled_newton, data_frame, follow_to
 from .history import friction_path, problem_callables
-from .observables import EnergyBalance, scale_contacts, work_done
+from .observables import EnergyBalance, path_balance, scale_contacts, work_done
 from .size import check_size
 
 __all__ = ["LOCK_STIFFENING", "MAX_CELL_TURN", "BendingResult", "bend", "bending_model",
@@ -181,6 +181,13 @@ class BendingResult(EnergyBalance):
     membrane_strain: np.ndarray = field(default_factory=lambda: np.zeros(0))
     work: np.ndarray = field(default_factory=lambda: np.zeros(0))
     dissipated: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: the energy released where the path jumped, and the jumps ``(kappa, released)``
+    #: (:func:`~.observables.path_balance`)
+    released: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    jumps: tuple = ()
+    #: how ``work`` was integrated: ``"adaptive"`` (a load cycle's, between the states)
+    #: or ``"trapezoid"`` (over the states)
+    work_quadrature: str = "trapezoid"
     cycle: bool = False
     status: Status = Status.CONVERGED
     message: str = ""
@@ -298,7 +305,8 @@ class BendingResult(EnergyBalance):
             "U": self.energy, "U_membrane": self.membrane_energy,
             "U_contact": self.contact_energy, "delta_L": self.end_shortening,
             "n_contacts": self.n_contacts, "membrane_strain": self.membrane_strain,
-            "W": self.work, "D": self.dissipated, "balance": self.energy_balance,
+            "W": self.work, "D": self.dissipated, "R": self.released_column,
+            "balance": self.energy_balance,
             "stable": self.stable, "iterations": self.iterations,
         }
 
@@ -319,7 +327,7 @@ class BendingResult(EnergyBalance):
 
 def _result(design, model, path: PathResult, to, steps, settings, crossed,
             friction: FrictionPath | None = None, cycle: bool = False,
-            periodic: bool = False) -> BendingResult:
+            periodic: bool = False, balance: dict | None = None) -> BendingResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     states = np.array([p.q for p in pts]) if pts else np.zeros((0, model.n_dof))
@@ -344,7 +352,7 @@ def _result(design, model, path: PathResult, to, steps, settings, crossed,
         scale_rotation=turn, relative_rotation=relative,
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
         membrane_strain=np.array([model.beams.max_strain(p.q) for p in pts]),
-        work=work_done(model, states, gradients),
+        **(balance if balance is not None else {"work": work_done(model, states, gradients)}),
         dissipated=(np.array(friction.log[:len(pts)]) if friction is not None
                     else np.zeros(len(pts))),
         cycle=bool(cycle), periodic=bool(periodic),
@@ -397,8 +405,9 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
         length = design.membrane.length
         path, crossed = follow_to(model, problem, to, steps, settings, progress,
                                   lambda p: f"kappa L_m = {p.t * length:.4g}", cycle)
+        balance = path_balance(model, problem, path, settings, refine=cycle)
     result = _result(design, model, path, to, steps, settings, crossed, friction, cycle,
-                     periodic)
+                     periodic, balance)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

@@ -34,6 +34,7 @@ from .observables import (
     describe_limit,
     hinge_curvatures,
     limit_crossed,
+    path_balance,
     scale_contacts,
     work_done,
 )
@@ -199,6 +200,13 @@ class CompressionResult(EnergyBalance):
     membrane_strain: np.ndarray = field(default_factory=lambda: np.zeros(0))
     work: np.ndarray = field(default_factory=lambda: np.zeros(0))
     dissipated: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: the energy released where the path jumped, and the jumps ``(delta_L, released)``
+    #: (:func:`~.observables.path_balance`)
+    released: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    jumps: tuple = ()
+    #: how ``work`` was integrated: ``"adaptive"`` (a load cycle's, between the states)
+    #: or ``"trapezoid"`` (over the states)
+    work_quadrature: str = "trapezoid"
     cycle: bool = False
     status: Status = Status.CONVERGED
     message: str = ""
@@ -246,6 +254,7 @@ class CompressionResult(EnergyBalance):
             "U_membrane": self.membrane_energy, "U_contact": self.contact_energy,
             "y_mid": self.mid_deflection, "n_contacts": self.n_contacts,
             "membrane_strain": self.membrane_strain, "W": self.work, "D": self.dissipated,
+            "R": self.released_column,
             "balance": self.energy_balance, "stable": self.stable,
             "iterations": self.iterations,
         }
@@ -324,7 +333,8 @@ class CompressionResult(EnergyBalance):
 
 def _result(design, model, path: PathResult, to, steps, settings,
             crossed=None, control: str = "displacement", dissipated=None,
-            cycle: bool = False, history=None) -> CompressionResult:
+            cycle: bool = False, history=None,
+            balance: dict | None = None) -> CompressionResult:
     pts = path.points
     ev = [p.evaluation for p in pts]
     mid0 = model.midpoint.position(model.q_ref)[1]
@@ -342,8 +352,9 @@ def _result(design, model, path: PathResult, to, steps, settings,
         energy=np.array([e.stored_energy for e in ev]),
         membrane_energy=np.array([e.membrane_energy for e in ev]),
         contact_energy=np.array([e.contact_energy for e in ev]),
-        work=work_done(model, np.array([p.q for p in pts]).reshape(len(pts), model.n_dof),
-                       np.array([e.gradient for e in ev]).reshape(len(pts), model.n_dof)),
+        **(balance if balance is not None else {"work": work_done(
+            model, np.array([p.q for p in pts]).reshape(len(pts), model.n_dof),
+            np.array([e.gradient for e in ev]).reshape(len(pts), model.n_dof))}),
         dissipated=(np.array(dissipated[:len(pts)]) if dissipated is not None
                     else np.zeros(len(pts))),
         cycle=bool(cycle),
@@ -527,9 +538,10 @@ def compress(design: Design, to: float, steps: int = 100,
             model, problem, to, steps, settings, progress,
             lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}",
             cycle)
+        balance = path_balance(model, problem, path, settings, refine=cycle)
     result = _result(design, model, path, to, steps, settings, crossed, control,
                      None if friction is None else friction.log, cycle,
-                     None if friction is None else friction.history)
+                     None if friction is None else friction.history, balance)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

@@ -10,10 +10,12 @@ from scipy.integrate import cumulative_trapezoid
 
 from ..model.assembly import Model
 from ..model.energy import element_coordinates
+from ..solve.quadrature import path_work
+from ..solve.status import Status
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
            "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values",
-           "work_done", "EnergyBalance"]
+           "path_balance", "work_done", "EnergyBalance"]
 
 #: an element whose chord is below this fraction of its length is crushed: the model's
 #: validity guard, which no setting switches off (the discrete membrane has left any
@@ -188,19 +190,58 @@ def work_done(model: Model, states: np.ndarray, gradients: np.ndarray) -> np.nda
     return work
 
 
+def path_balance(model: Model, problem, path, settings, refine: bool) -> dict:
+    """The work done along a study's path, as the result's fields ``work``, ``released``,
+    ``jumps`` and ``work_quadrature``.
+
+    ``refine`` (a load cycle's): a path-independent problem's work integrated between its
+    states to 1e-9 by sub-states, the energy its jumps release apart
+    (:func:`~scaledskin.solve.quadrature.path_work`, ``"adaptive"``). Otherwise, and for a
+    frictional path (whose states depend on its steps), a path under a dead load, or one
+    interrupted, the trapezoid rule over the states (:func:`work_done`, ``"trapezoid"``).
+    """
+    points = path.points
+    loads = any(s.kind == "load" for s in model.elements)
+    if (refine and problem.commit is None and not loads and len(points) > 1
+            and path.status is not Status.INTERRUPTED):
+        work = path_work(problem, points, settings)
+        return {"work": work.work, "released": work.released, "jumps": work.jumps,
+                "work_quadrature": "adaptive"}
+    n = problem.scale.shape[0]
+    states = np.array([p.q for p in points]).reshape(len(points), n)
+    gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)
+    return {"work": work_done(model, states, gradients),
+            "released": np.zeros(len(points)), "jumps": (), "work_quadrature": "trapezoid"}
+
+
 class EnergyBalance:
     """The energy balance of a study's result, from its per-state arrays ``work`` (done
-    on the skin, :func:`work_done`), ``energy`` (stored) and ``dissipated`` (by friction),
-    and its ``cycle`` flag."""
+    on the skin, :func:`work_done` or :func:`path_balance`), ``energy`` (stored),
+    ``dissipated`` (by friction) and ``released`` (in the path's jumps, where the work was
+    integrated between the states; empty or zeros otherwise), and its ``cycle`` flag."""
 
     @property
     def energy_balance(self) -> np.ndarray:
-        """``W - (U - U_0) - D`` at each state (force length): the work done on the skin
-        less the energy it stores and the energy friction dissipated; zero but for the
-        trapezoid rule's error in ``W`` and ``D``."""
+        """``W - (U - U_0) - D - R`` at each state (force length): the work done on the
+        skin less the energy it stores, the energy friction dissipated and the energy its
+        jumps released; zero but for the quadratures' errors in ``W`` and ``D``."""
         if not len(self.energy):
             return np.zeros(0)
-        return self.work - (self.energy - self.energy[0]) - self.dissipated
+        released = self.released if len(self.released) else 0.0
+        return self.work - (self.energy - self.energy[0]) - self.dissipated - released
+
+    @property
+    def released_column(self) -> np.ndarray:
+        """``released`` at each state (zeros where the work is the trapezoid's)."""
+        return self.released if len(self.released) else np.zeros(len(self.energy))
+
+    @property
+    def released_per_cycle(self) -> float | None:
+        """The energy the path's jumps released over the load cycle (force length; None:
+        no cycle)."""
+        if not (self.cycle and len(self.energy)):
+            return None
+        return float(self.released[-1]) if len(self.released) else 0.0
 
     @property
     def dissipated_per_cycle(self) -> float | None:

@@ -32,7 +32,7 @@ from ..model.friction import FrictionPath
 from ..solve.newton import SolverSettings
 from ..solve.path import follow_path
 from ..solve.status import Status
-from .observables import EnergyBalance, work_done
+from .observables import EnergyBalance, path_balance
 
 __all__ = ["LOOP_SETTINGS", "ProbeLoop", "probe_loop"]
 
@@ -63,6 +63,13 @@ class ProbeLoop(EnergyBalance):
     work: np.ndarray
     dissipated: np.ndarray
     n_contacts: np.ndarray
+    #: the energy released where the path jumped, and the jumps ``(delta_T*, released)``
+    #: (:func:`~.observables.path_balance`)
+    released: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    jumps: tuple = ()
+    #: how ``work`` was integrated: ``"adaptive"`` (between the states)
+    #: or ``"trapezoid"`` (over the states)
+    work_quadrature: str = "trapezoid"
     snaps: tuple = ()
     status: Status = Status.CONVERGED
     message: str = ""
@@ -77,6 +84,7 @@ class ProbeLoop(EnergyBalance):
         """``loop.csv``: one row per state of the loop."""
         return {"delta_T_star": self.delta_T_star, "F_T_star": self.F_T_star,
                 "U": self.energy, "W": self.work, "D": self.dissipated,
+                "R": self.released_column,
                 "balance": self.energy_balance, "n_contacts": self.n_contacts}
 
 
@@ -97,6 +105,8 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
     settings : the probe's; a frictional loop takes at least :data:`LOOP_SETTINGS`' cuts
         and iterations, and steps in the parameter only (no arc length)
     """
+    n, membrane = model.n_dof, model.design.membrane
+    y0 = model.midpoint.position(model.q_ref)[1]
     friction = FrictionPath.resume(history) if history is not None else None
     probed, problem = problem_for(friction)
     if friction is not None:
@@ -107,9 +117,9 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
     targets = np.concatenate([np.linspace(start, stop, steps + 1),
                               np.linspace(stop, start, steps + 1)[1:]])
     path = follow_path(problem, q0, targets, settings, progress=progress)
+    balance = path_balance(probed, problem, path, settings, refine=True)
+    balance["jumps"] = tuple((float((t - y0) / membrane.length), r) for t, r in balance["jumps"])
     points = path.points
-    n, membrane = model.n_dof, model.design.membrane
-    y0 = model.midpoint.position(model.q_ref)[1]
     states = np.array([p.q for p in points]).reshape(len(points), probed.n_dof)
     gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)
     heights = model.midpoint.heights(states[:, :n]) if len(points) else np.zeros(0)
@@ -118,7 +128,7 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
         F_T_star=gradients[:, n] * membrane.length**2 / membrane.bending_stiffness,
         energy=np.array([p.evaluation.stored_energy + p.evaluation.probe_energy
                          for p in points]),
-        work=work_done(probed, states, gradients),
+        **balance,
         dissipated=(np.array(friction.log[:len(points)]) if friction is not None
                     else np.zeros(len(points))),
         n_contacts=np.array([p.contacts for p in points], dtype=int),

@@ -1,0 +1,228 @@
+"""The work done along a path, integrated to a tolerance between its states.
+
+A path's states are where its steps ended; the work done on the structure between two of
+them is the integral of the reactions' power ``P(t) = g(q(t)) . dq_fixed/dt`` along the
+equilibrium path in between, which the states alone give only to the trapezoid rule's
+error. That error is second order where the path is smooth, but first order across a kink
+inside a step (the buckling load's sharp transition, a contact's onset with the stiff
+penalty), and a jump of the path (a snap: the path leaves a lost branch for a remote state
+at one parameter value) has no integral at all: the energy the jump releases at fixed ``t``
+is done by no force and is dissipated by whatever damps the jump.
+
+:func:`path_work` integrates each step by adaptive Simpson's rule on equilibria solved
+inside it (the sub-states; Newton from the state before, with the path's stability
+descent, so that each is the stable equilibrium the quasi-static path passes): a step whose
+Simpson and trapezoid estimates agree to its share of the tolerance takes one sub-state;
+elsewhere the step is halved where the estimates disagree, which closes in on a kink, until
+each piece meets its share. A piece narrower than :data:`NARROWEST` of its step whose
+energy change is not its work is a jump: its energy drop is counted as released (the
+trapezoid of its few ``P`` stays in the work, so that the balance keeps what is left, at
+most ``|P| NARROWEST h``). The path itself is not changed: its states, and what the
+studies report of them, stay those of the follower.
+
+For path-independent problems only (without friction's history; a frictional path's
+states depend on the steps it took, and its balance is its own, :mod:`..model.friction`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import NamedTuple
+
+import numpy as np
+
+from . import linalg
+from .interrupt import stop_reason
+from .minimize import descend
+from .newton import SolverSettings, newton
+
+__all__ = ["NARROWEST", "PathWork", "path_work"]
+
+#: the narrowest piece of a step the halving makes, as a fraction of the step: a piece as
+#: narrow as this whose energy change is not its work holds a jump of the path
+NARROWEST = 1e-9
+#: the parameter difference for the prescribed DOFs' rates, in ``parameter_scale``
+RATE_STEP = 1e-6
+#: sub-states a path may solve, per step of it (past them the rest is the trapezoid's)
+SOLVES_PER_STEP = 100
+
+
+class _Node(NamedTuple):
+    """An equilibrium inside (or at the end of) a step: parameter, DOFs, power, energy."""
+
+    t: float
+    q: np.ndarray
+    power: float
+    energy: float
+
+
+@dataclass(frozen=True)
+class PathWork:
+    """The work along a path, one entry per state.
+
+    Attributes
+    ----------
+    work : (k,) array, the work done from the first state to each, force length
+    released : (k,) array, the energy released in the path's jumps up to each state,
+        force length (the balance ``W = U - U_0 + released`` of a frictionless path)
+    jumps : tuple of (float, float), each jump's parameter value and the energy it
+        released (negative where a step of the path landed on a branch of higher energy
+        than the one the quasi-static path was on: the follower's step, not the physics)
+    solves : int, the sub-states solved
+    unresolved : int, the pieces left to the trapezoid rule (a sub-state that did not
+        converge, the budget of :data:`SOLVES_PER_STEP` spent, a stop requested)
+    """
+
+    work: np.ndarray
+    released: np.ndarray
+    jumps: tuple[tuple[float, float], ...]
+    solves: int
+    unresolved: int
+
+
+def _rate(problem, q: np.ndarray, t: float) -> np.ndarray:
+    """``dq/dt`` of the prescribed DOFs at ``(q, t)``, zero on the free ones (n,)."""
+    h = RATE_STEP * problem.parameter_scale
+    rate = (problem.prescribe(q, t + h) - problem.prescribe(q, t - h)) / (2.0 * h)
+    rate[problem.free] = 0.0
+    return rate
+
+
+def _node(problem, t: float, q: np.ndarray, evaluation) -> _Node:
+    power = float(evaluation.gradient @ _rate(problem, q, t))
+    return _Node(float(t), q, power, float(evaluation.energy))
+
+
+def _stable(result) -> bool:
+    if result.definite is not None:
+        return result.definite
+    return linalg.cholesky(result.evaluation.tangent) is not None
+
+
+class _Integrator:
+    """Adaptive Simpson's rule over the steps of one path."""
+
+    def __init__(self, problem, settings: SolverSettings, budget: int):
+        self.problem, self.settings = problem, settings
+        self.budget, self.solves, self.unresolved = budget, 0, 0
+        self.jumps: list[tuple[float, float]] = []
+        self.pieces: list[tuple[float, float]] = []  # the jumps of the step in hand
+        self.threshold = 0.0  # an energy change this far from a piece's work is a jump
+
+    def settle(self, x: _Node, y: _Node, settings) -> _Node | None:
+        """The equilibrium at the middle of ``x`` and ``y``, from ``x``: the branch the path
+        was on, as far as it goes (the quasi-static path leaves a branch only where it is
+        lost; from the two states' interpolation, Newton was measured to land on another
+        stable branch inside a step across a contact's onset). Where Newton from ``x``
+        does not converge (a jump too far for it), from their interpolation, then ``y``."""
+        if self.solves >= self.budget or stop_reason() is not None:
+            return None
+        self.solves += 1
+        t = 0.5 * (x.t + y.t)
+        problem = self.problem
+        for start in (x.q, 0.5 * (x.q + y.q), y.q):
+            result = newton(problem, problem.prescribe(start, t), settings)
+            if result.converged and settings.stability_check and not _stable(result):
+                result = descend(problem, result.q, settings)
+            if result.converged:
+                return _node(problem, t, result.q, result.evaluation)
+        return None
+
+    def step(self, a: _Node, b: _Node, tolerance: float, stable: bool) -> tuple[float, float]:
+        """The work over one step and the energy its jumps released (one jump a step: at
+        the piece that released the most, with the step's whole release)."""
+        self.pieces, self.threshold = [], tolerance
+        work, released = self.integrate(a, b, tolerance, stable)
+        if self.pieces:
+            where = max(self.pieces, key=lambda piece: abs(piece[1]))[0]
+            self.jumps.append((where, released))
+        return work, released
+
+    def integrate(self, a, b, tolerance, stable):
+        trapezoid = 0.5 * (a.power + b.power) * (b.t - a.t)
+        if b.t == a.t:  # a move at one parameter value: a jump, no work
+            if a.energy != b.energy:
+                self.pieces.append((a.t, a.energy - b.energy))
+            return 0.0, a.energy - b.energy
+        settings = self.settings if stable else replace(self.settings,
+                                                        stability_check=False)
+        m = self.settle(a, b, settings)
+        if m is None:
+            self.unresolved += 1
+            return trapezoid, 0.0
+        whole = _simpson(a, m, b)
+        if abs(whole - trapezoid) <= tolerance:
+            return whole, 0.0
+        narrowest = NARROWEST * abs(b.t - a.t)
+        return self.piece(a, m, b, whole, tolerance, narrowest, settings)
+
+    def piece(self, x, m, y, whole, tolerance, narrowest, settings):
+        """Adaptive Simpson on ``[x, y]`` with its middle ``m`` and estimate ``whole``."""
+        if abs(y.t - x.t) <= narrowest:
+            return self.narrow(x, m, y)
+        left, right = self.settle(x, m, settings), self.settle(m, y, settings)
+        if left is None or right is None:
+            self.unresolved += 1
+            return whole, 0.0
+        halves = _simpson(x, left, m), _simpson(m, right, y)
+        if abs(sum(halves) - whole) <= 15.0 * tolerance:
+            return sum(halves) + (sum(halves) - whole) / 15.0, 0.0
+        w1, r1 = self.piece(x, left, m, halves[0], 0.5 * tolerance, narrowest, settings)
+        w2, r2 = self.piece(m, right, y, halves[1], 0.5 * tolerance, narrowest, settings)
+        return w1 + w2, r1 + r2
+
+    def narrow(self, x, m, y):
+        """A piece as narrow as :data:`NARROWEST`: its two halves by the trapezoid rule, and
+        a half whose energy change is not its work by more than the step's tolerance is a
+        jump, its energy drop released."""
+        work = released = 0.0
+        for u, v in ((x, m), (m, y)):
+            trapezoid = 0.5 * (u.power + v.power) * (v.t - u.t)
+            work += trapezoid
+            if abs(v.energy - u.energy - trapezoid) > self.threshold:
+                released += u.energy - v.energy
+                self.pieces.append((0.5 * (u.t + v.t), u.energy - v.energy))
+        return work, released
+
+
+def _simpson(x: _Node, m: _Node, y: _Node) -> float:
+    return (y.t - x.t) * (x.power + 4.0 * m.power + y.power) / 6.0
+
+
+def path_work(problem, points, settings: SolverSettings,
+              tolerance: float = 1e-9) -> PathWork:
+    """The work done along a path of a path-independent problem, each step integrated by
+    adaptive Simpson's rule to its share of ``tolerance`` (module docstring).
+
+    Parameters
+    ----------
+    problem : the path's :class:`~.problem.Problem` (no ``commit``: not path-dependent)
+    points : the path's states (:class:`~.path.PathPoint`), in order
+    settings : the path's solver settings (the sub-states are solved with them)
+    tolerance : float, of the sum of the steps' trapezoid works' magnitudes, shared among
+        the steps in proportion to their lengths in the parameter
+
+    Returns
+    -------
+    PathWork
+    """
+    if problem.commit is not None:
+        raise ValueError("path_work integrates path-independent problems only: a "
+                         "frictional path's states depend on its steps")
+    nodes = [_node(problem, p.t, p.q, p.evaluation) for p in points]
+    k = len(nodes)
+    work, released = np.zeros(k), np.zeros(k)
+    if k < 2:
+        return PathWork(work, released, (), 0, 0)
+    lengths = np.abs(np.diff([n.t for n in nodes]))
+    scale = sum(abs(0.5 * (a.power + b.power) * (b.t - a.t))
+                for a, b in zip(nodes, nodes[1:], strict=False))
+    travel = float(lengths.sum())
+    integrator = _Integrator(problem, settings, SOLVES_PER_STEP * (k - 1))
+    for i in range(1, k):
+        share = tolerance * scale * (lengths[i - 1] / travel if travel else 1.0)
+        stable = points[i - 1].stable and points[i].stable
+        w, r = integrator.step(nodes[i - 1], nodes[i], share, stable)
+        work[i], released[i] = work[i - 1] + w, released[i - 1] + r
+    return PathWork(work, released, tuple(integrator.jumps), integrator.solves,
+                    integrator.unresolved)

@@ -1,0 +1,115 @@
+"""The work along a path integrated between its states (:func:`scaledskin.solve.quadrature.
+path_work`), on one free DOF driven by a prescribed parameter, against closed forms: a
+smooth path, a kink (a stiff stop, the contact's onset), and a snap of a tilted double well
+whose fold and released energy are known exactly."""
+
+import numpy as np
+import pytest
+from solver_fakes import one_dof_problem
+
+from scaledskin.solve.newton import SolverSettings
+from scaledskin.solve.path import follow_path
+from scaledskin.solve.quadrature import NARROWEST, path_work
+from scaledskin.solve.status import Status
+
+pytestmark = pytest.mark.unit
+
+K = 1.0
+
+
+def _trapezoid(points) -> float:
+    """The trapezoid rule over the states: the power is the reaction at DOF 0 (its rate 1)."""
+    return float(sum(0.5 * (a.evaluation.gradient[0] + b.evaluation.gradient[0]) * (b.t - a.t)
+                     for a, b in zip(points, points[1:], strict=False)))
+
+
+def _energies(points) -> np.ndarray:
+    return np.array([p.evaluation.energy for p in points])
+
+
+def test_a_smooth_path_gives_its_energy_as_work_where_the_trapezoid_rule_does_not():
+    # U = k/2 (x - t)^2 + x^4 / 2, convex in x: one path, W(t) = U(t) - U(0) exactly
+    problem = one_dof_problem(
+        lambda q: float(0.5 * K * (q[1] - q[0]) ** 2 + 0.5 * q[1] ** 4),
+        lambda q: np.array([-K * (q[1] - q[0]), K * (q[1] - q[0]) + 2.0 * q[1] ** 3]),
+        lambda q: K + 6.0 * q[1] ** 2)
+    path = follow_path(problem, np.zeros(2), np.linspace(0.0, 2.0, 5), SolverSettings())
+    assert path.status is Status.CONVERGED
+    work = path_work(problem, path.points, SolverSettings())
+    gained = _energies(path.points) - path.points[0].evaluation.energy
+    # the tolerance, 1e-9 of the trapezoid sum, is met to its estimate: allow a factor 5
+    assert np.abs(work.work - gained).max() < 5e-9 * gained[-1]
+    assert abs(_trapezoid(path.points) - gained[-1]) > 1e-3 * gained[-1]  # what it mends
+    assert work.jumps == () and not work.released.any() and work.unresolved == 0
+
+
+def test_a_kink_inside_a_step_is_closed_in_on():
+    # a stiff stop at x = g: U = k/2 (x - t)^2 + S/2 max(0, x - g)^2; x = t until t = g,
+    # then x = (k t + S g) / (k + S): the reaction's slope jumps from 0 to k S / (k + S)
+    g, stiff = 0.35, 1e3
+
+    def energy(q):
+        return float(0.5 * K * (q[1] - q[0]) ** 2 + 0.5 * stiff * max(0.0, q[1] - g) ** 2)
+
+    problem = one_dof_problem(
+        energy,
+        lambda q: np.array([-K * (q[1] - q[0]),
+                            K * (q[1] - q[0]) + stiff * max(0.0, q[1] - g)]),
+        lambda q: K + (stiff if q[1] > g else 0.0))
+    settings = SolverSettings(continuation=False)
+    path = follow_path(problem, np.zeros(2), np.linspace(0.0, 1.0, 5), settings)
+    assert path.status is Status.CONVERGED
+    work = path_work(problem, path.points, settings)
+    t = 1.0
+    x = (K * t + stiff * g) / (K + stiff)
+    exact = 0.5 * K * (x - t) ** 2 + 0.5 * stiff * (x - g) ** 2  # U(1) - U(0), U(0) = 0
+    assert work.work[-1] == pytest.approx(exact, rel=1e-9)
+    assert abs(_trapezoid(path.points) - exact) > 1e-3 * exact
+    assert work.jumps == ()
+
+
+def _double_well():
+    # U = k/2 (x - t)^2 + (x^2 - 1)^2, k = 1: equilibria t = x + 4 x (x^2 - 1); the left
+    # branch is stable for x < -1/2 and ends in a fold at x = -1/2, t = 1, where the only
+    # other equilibrium is x = 1 (4 x^3 - 3 x - 1 = (x - 1)(2 x + 1)^2); by symmetry the
+    # right branch ends at t = -1, x = 1/2, and jumps to x = -1
+    return one_dof_problem(
+        lambda q: float(0.5 * K * (q[1] - q[0]) ** 2 + (q[1] ** 2 - 1.0) ** 2),
+        lambda q: np.array([-K * (q[1] - q[0]),
+                            K * (q[1] - q[0]) + 4.0 * q[1] * (q[1] ** 2 - 1.0)]),
+        lambda q: K + 12.0 * q[1] ** 2 - 4.0)
+
+
+def test_a_snap_releases_the_energy_between_its_branches_at_the_fold():
+    problem = _double_well()
+    settings = SolverSettings(continuation=False)
+    out = np.linspace(-1.9, 2.1, 9)  # the step from 0.6 to 1.1 holds the fold
+    targets = np.concatenate([out, out[::-1][1:]])
+    start = np.array([-1.9, -1.2])
+    path = follow_path(problem, start, targets, settings)
+    assert path.status is Status.CONVERGED
+    assert path.points[8].q[1] > 1.0 and path.points[-1].q[1] < -1.0  # it snapped both ways
+    work = path_work(problem, path.points, settings)
+    # at the fold, U(x = -1/2, t = 1) - U(x = 1, t = 1) = 1.5^2 / 2 + 0.75^2, and the
+    # same back at t = -1
+    released = 0.5 * 1.5**2 + 0.75**2
+    assert [r for _, r in work.jumps] == pytest.approx([released, released], rel=1e-7)
+    # each located within the narrowest piece of its step (0.5 long)
+    assert [t for t, _ in work.jumps] == pytest.approx([1.0, -1.0], abs=2 * NARROWEST * 0.5)
+    assert work.released[-1] == pytest.approx(2 * released, rel=1e-7)
+    # over the closed cycle the work done is what the jumps released, and at every state
+    # the balance W = U - U_0 + R closes
+    gained = _energies(path.points) - path.points[0].evaluation.energy
+    assert work.work[-1] == pytest.approx(2 * released, rel=1e-7)
+    assert np.abs(work.work - gained - work.released).max() < 1e-7 * released
+
+
+def test_a_path_dependent_problem_is_refused():
+    problem = _double_well()
+    from dataclasses import replace
+
+    frictional = replace(problem, commit=lambda q, evaluation: None)
+    path = follow_path(problem, np.array([-1.9, -1.2]), np.linspace(-1.9, -1.0, 3),
+                       SolverSettings())
+    with pytest.raises(ValueError, match="path-independent"):
+        path_work(frictional, path.points, SolverSettings())
