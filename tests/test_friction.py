@@ -97,6 +97,23 @@ def test_consistent_tangent_matches_finite_differences(slide):
         assert np.abs(tangent - tangent.T).max() > 1e-3 * np.abs(tangent).max()
 
 
+def test_a_contact_that_touches_in_the_step_is_marked_and_its_step_not_admissible():
+    """From a history where the tip stood above the block, a trial that presses it in: the
+    contact touched in the step (its slip counts from where the tip stood, so the
+    follower cuts such a step short, FrictionPath.admissible); from one where it already
+    pressed in, the same trial is no touch."""
+    fs = _block_and_tip(mu=0.3)
+    q = _state(0.5 + 1e-3, 2e-3)
+    path = FrictionPath.start(_state(0.5, -1e-3))
+    terms, _ = _terms(fs, q, path.history)
+    assert terms.touched.tolist() == [True]
+    assert not path.admissible(type("Trial", (), {"friction": terms})())
+    pressed = FrictionPath.start(_state(0.5, 1e-3))
+    terms, _ = _terms(fs, q, pressed.history)
+    assert terms.touched.tolist() == [False]
+    assert pressed.admissible(type("Trial", (), {"friction": terms})())
+
+
 def _slide_cycle(mu: float, depth: float, travel: float, stick_slip: float = S0,
                  steps: int = 10):
     """The tip pressed into the block at a fixed depth and moved by ``travel`` along its

@@ -203,6 +203,8 @@ class FrictionTerms(NamedTuple):
     limit: np.ndarray
     dissipated: float
     coulomb: np.ndarray = np.zeros(0)
+    #: per contact, whether it touched in the step (apart at the last state)
+    touched: np.ndarray = np.zeros(0, dtype=bool)
 
     def history(self, q: np.ndarray, before: FrictionHistory) -> FrictionHistory:
         """The history this state leaves when it is accepted."""
@@ -302,11 +304,16 @@ class FrictionSet:
                 fresh.append(i)
             else:
                 anchors[i], before[i] = found
+        touched = np.zeros(len(keys), dtype=bool)  # fresh contacts that began in the step
+        depth_then = np.zeros(len(keys))
         if fresh:  # where the vertex stood at the last state, in B's frame then
             f = np.array(fresh)
             qa, qb = q_then[dofs[f, :3]], q_then[dofs[f, 3:]]
             x_v = qa[:, :2] + _rotate(qa[:, 2], v0[f])
             anchors[f] = _rotate(-qb[:, 2], x_v - qb[:, :2])
+            depth_then[f] = offset_along(np.asarray(q_then, dtype=float)[dofs[f]], v0[f],
+                                         e0[f], n0[f])[0]
+            touched[f] = depth_then[f] < 0.0
         q6 = np.asarray(q, dtype=float)[dofs]
         g, dg, hg = offset_along(q6, v0, anchors, t0)
         normal = floats[:, 1]
@@ -361,7 +368,7 @@ class FrictionSet:
         return FrictionTerms(dofs, gradient, tangent, coupling,
                              float(np.sum(0.5 * k_t * elastic**2)), float(np.sum(potential)),
                              keys, returned, slipping, force, normal, limit, dissipated,
-                             coulomb)
+                             coulomb, touched)
 
     def potential(self, q: np.ndarray, table: ContactTable | None,
                   history: FrictionHistory, frozen: dict | None) -> float:
@@ -454,6 +461,27 @@ class FrictionPath:
             self.solve_key, self.refines, self.before = key, 0, None
             self.lagged = {k: limit for k, (_, limit) in self.history.anchors.items()}
             self.frozen = self.lagged
+
+    def admissible(self, evaluation) -> bool:
+        """Whether a converged state may end its step: no contact touched in the step (the
+        follower cuts a step that is not down to :data:`~scaledskin.solve.path.
+        ADMISSIBLE_FLOOR` of it, :attr:`scaledskin.solve.problem.Problem.admissible`). A
+        contact that begins in a step is anchored where its vertex stood at the step's
+        start, so the step's whole relative motion counts as its slip, the part before the
+        touch too: energy dissipated that no work paid for. Measured by the energy
+        balance of a compression cycle of six scales with mu = 0.3 (tests/studies/
+        test_energy_balance.py), whose contacts only stick: at 20 steps the cycle
+        dissipated 1.66e-5 N mm, at 40 steps 6.5e-6, all of it at the onsets' steps; with
+        them cut to 1e-3 of a step, nothing (55 states instead of 43), and the balance
+        closes to 5e-8 of the work done."""
+        terms = getattr(evaluation, "friction", None)
+        return terms is None or not bool(np.any(terms.touched))
+
+    def restart(self) -> None:
+        """Start the next evaluation's solve anew, at the same prescribed DOFs too (a solve
+        tried again from another start: :class:`~scaledskin.solve.quadrature.StepMeter`'s
+        sub-states)."""
+        self.solve_key = b""
 
     def refine(self, evaluation) -> bool:
         """At a converged state of the lagged potential: the Coulomb limits its normal

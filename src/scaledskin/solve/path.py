@@ -36,6 +36,10 @@ __all__ = ["PathPoint", "PathResult", "Problem", "clear_stop", "follow_path", "r
 #: states at one parameter value (a stall that resets the count of cuts in a row)
 SHORTEST_STEP = 1e-9
 
+#: a step the problem finds inadmissible (:attr:`.problem.Problem.admissible`) is cut
+#: while it is longer than this fraction of its requested step
+ADMISSIBLE_FLOOR = 1e-3
+
 #: a requested step ends the path after this many times ``max_cuts`` cuts in all, even when
 #: sub-steps in between converge (a stall)
 STALL_CUTS = 4
@@ -150,7 +154,10 @@ def _flipped(problem, q_before: np.ndarray, result, settings) -> bool:
 
 def _accept(problem: Problem, points: list, point: PathPoint) -> None:
     """Record a converged state of the path, and tell the problem (a path-dependent one,
-    friction's, commits its history there: :attr:`.problem.Problem.commit`)."""
+    friction's, commits its history there: :attr:`.problem.Problem.commit`, after its
+    ``measure`` of the step to it)."""
+    if problem.measure is not None and points:
+        problem.measure(points[-1], point)
     points.append(point)
     if problem.commit is not None:
         problem.commit(point.q, point.evaluation)
@@ -230,6 +237,10 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if not budget.spend(result):
                 return end(Status.STEP_LIMIT, f"step budget spent near {problem.where(t)} "
                            f"({settings.max_solves_per_step} solves per step)")
+            if (result.converged and problem.admissible is not None
+                    and abs(h) > ADMISSIBLE_FLOOR * abs(nominal)
+                    and not problem.admissible(result.evaluation)):
+                result = result._replace(converged=False)  # cut to where it may end
             if result.converged and _flipped(problem, points[-1].q, result, settings):
                 # a bifurcation crossed inside this one step, and Newton's descent left it on
                 # the side opposite the imperfection's: a shorter step lets the imperfection

@@ -53,6 +53,15 @@ class Problem:
         ``commit(q, evaluation)``, called with each state the path follower accepts, in
         order: a path-dependent objective (friction, :mod:`scaledskin.model.friction`)
         steps its history there, and every later evaluation starts from it.
+    admissible : callable, optional
+        ``admissible(evaluation) -> bool`` at a converged state: False where the state
+        may not end its step (friction's: a contact that touched too early in the step),
+        and the follower cuts the step (down to :data:`~.path.ADMISSIBLE_FLOOR` of it).
+    measure : callable, optional
+        ``measure(before, after)``, called by the path follower with the last accepted
+        :class:`~.path.PathPoint` and the next, before the next is committed: a
+        path-dependent problem's work integrated step by step while its history is still
+        the step's start (:class:`~.quadrature.StepMeter`).
     refine : callable, optional
         ``refine(evaluation) -> bool`` at a state Newton found converged: True where the
         objective was solved with data that state changes (friction's Coulomb limits,
@@ -71,6 +80,8 @@ class Problem:
     describe: Callable[[float], str] | None = None
     commit: Callable | None = None
     refine: Callable | None = None
+    measure: Callable | None = None
+    admissible: Callable | None = None
 
     def where(self, t: float) -> str:
         """The path parameter ``t`` as messages say it (:attr:`describe`, else ``t = ...``)."""

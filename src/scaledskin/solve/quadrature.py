@@ -20,8 +20,12 @@ trapezoid of its few ``P`` stays in the work, so that the balance keeps what is 
 most ``|P| NARROWEST h``). The path itself is not changed: its states, and what the
 studies report of them, stay those of the follower.
 
-For path-independent problems only (without friction's history; a frictional path's
-states depend on the steps it took, and its balance is its own, :mod:`..model.friction`).
+A path-dependent problem (friction's history, committed state by state) is integrated
+step by step as the follower accepts each state, before the problem commits it
+(:class:`StepMeter`, :attr:`.problem.Problem.measure`): its sub-states are then each the
+step from the last committed state to a parameter inside the step, the state the follower
+would have reached had its step ended there, and their energy is the energy stored plus
+the energy the step to them dissipates.
 """
 
 from __future__ import annotations
@@ -36,13 +40,18 @@ from .interrupt import stop_reason
 from .minimize import descend
 from .newton import SolverSettings, newton
 
-__all__ = ["NARROWEST", "PathWork", "path_work"]
+__all__ = ["NARROWEST", "PathWork", "StepMeter", "path_work"]
 
 #: the narrowest piece of a step the halving makes, as a fraction of the step: a piece as
 #: narrow as this whose energy change is not its work holds a jump of the path
 NARROWEST = 1e-9
+#: a step of the path shorter than this, in ``parameter_scale``, is taken as one narrow
+#: piece (the follower cut it that short at a jump it could not step across)
+NARROW_STEP = 1e-8
 #: the parameter difference for the prescribed DOFs' rates, in ``parameter_scale``
 RATE_STEP = 1e-6
+#: a frictional sub-state's Newton iterations, in the path's ``max_iterations``
+RETRY_ITERATIONS = 4
 #: sub-states a path may solve, per step of it (past them the rest is the trapezoid's)
 SOLVES_PER_STEP = 100
 
@@ -88,9 +97,14 @@ def _rate(problem, q: np.ndarray, t: float) -> np.ndarray:
     return rate
 
 
-def _node(problem, t: float, q: np.ndarray, evaluation) -> _Node:
+def _potential(evaluation) -> float:
+    """A path-independent problem's energy: its objective."""
+    return float(evaluation.energy)
+
+
+def _node(problem, t: float, q: np.ndarray, evaluation, energy=_potential) -> _Node:
     power = float(evaluation.gradient @ _rate(problem, q, t))
-    return _Node(float(t), q, power, float(evaluation.energy))
+    return _Node(float(t), q, power, float(energy(evaluation)))
 
 
 def _stable(result) -> bool:
@@ -102,8 +116,10 @@ def _stable(result) -> bool:
 class _Integrator:
     """Adaptive Simpson's rule over the steps of one path."""
 
-    def __init__(self, problem, settings: SolverSettings, budget: int):
-        self.problem, self.settings = problem, settings
+    def __init__(self, problem, settings: SolverSettings, budget: int, energy=_potential,
+                 restart=None):
+        self.problem, self.settings, self.energy = problem, settings, energy
+        self.restart = restart
         self.budget, self.solves, self.unresolved = budget, 0, 0
         self.jumps: list[tuple[float, float]] = []
         self.pieces: list[tuple[float, float]] = []  # the jumps of the step in hand
@@ -121,11 +137,19 @@ class _Integrator:
         t = 0.5 * (x.t + y.t)
         problem = self.problem
         for start in (x.q, 0.5 * (x.q + y.q), y.q):
+            if self.restart is not None:
+                self.restart()
+                # a frictional solve's iterations depend erratically on its start (the
+                # lagged limits' refinements): measured on a probe loop with mu = 0.3, a
+                # sub-state whose solves failed in 40 iterations from all three converged
+                # in 58 from the first
+                settings = replace(settings, max_iterations=RETRY_ITERATIONS
+                                   * self.settings.max_iterations)
             result = newton(problem, problem.prescribe(start, t), settings)
             if result.converged and settings.stability_check and not _stable(result):
                 result = descend(problem, result.q, settings)
             if result.converged:
-                return _node(problem, t, result.q, result.evaluation)
+                return _node(problem, t, result.q, result.evaluation, self.energy)
         return None
 
     def step(self, a: _Node, b: _Node, tolerance: float, stable: bool) -> tuple[float, float]:
@@ -140,10 +164,8 @@ class _Integrator:
 
     def integrate(self, a, b, tolerance, stable):
         trapezoid = 0.5 * (a.power + b.power) * (b.t - a.t)
-        if b.t == a.t:  # a move at one parameter value: a jump, no work
-            if a.energy != b.energy:
-                self.pieces.append((a.t, a.energy - b.energy))
-            return 0.0, a.energy - b.energy
+        if abs(b.t - a.t) <= NARROW_STEP * self.problem.parameter_scale:
+            return self.narrow((a, b))
         settings = self.settings if stable else replace(self.settings,
                                                         stability_check=False)
         m = self.settle(a, b, settings)
@@ -159,7 +181,7 @@ class _Integrator:
     def piece(self, x, m, y, whole, tolerance, narrowest, settings):
         """Adaptive Simpson on ``[x, y]`` with its middle ``m`` and estimate ``whole``."""
         if abs(y.t - x.t) <= narrowest:
-            return self.narrow(x, m, y)
+            return self.narrow((x, m, y))
         left, right = self.settle(x, m, settings), self.settle(m, y, settings)
         if left is None or right is None:
             self.unresolved += 1
@@ -171,12 +193,13 @@ class _Integrator:
         w2, r2 = self.piece(m, right, y, halves[1], 0.5 * tolerance, narrowest, settings)
         return w1 + w2, r1 + r2
 
-    def narrow(self, x, m, y):
-        """A piece as narrow as :data:`NARROWEST`: its two halves by the trapezoid rule, and
-        a half whose energy change is not its work by more than the step's tolerance is a
-        jump, its energy drop released."""
+    def narrow(self, nodes):
+        """A piece as narrow as :data:`NARROWEST` of its step (or a step shorter than
+        :data:`NARROW_STEP`), given by its ``nodes`` in order: each interval between them
+        by the trapezoid rule, and one whose energy change is not its work by more than
+        the step's tolerance is a jump, its energy drop released."""
         work = released = 0.0
-        for u, v in ((x, m), (m, y)):
+        for u, v in zip(nodes, nodes[1:], strict=False):
             trapezoid = 0.5 * (u.power + v.power) * (v.t - u.t)
             work += trapezoid
             if abs(v.energy - u.energy - trapezoid) > self.threshold:
@@ -226,3 +249,65 @@ def path_work(problem, points, settings: SolverSettings,
         work[i], released[i] = work[i - 1] + w, released[i - 1] + r
     return PathWork(work, released, tuple(integrator.jumps), integrator.solves,
                     integrator.unresolved)
+
+
+class StepMeter:
+    """The work along a path-dependent problem's path, integrated step by step as the
+    follower accepts each state: set as the problem's ``measure``
+    (:attr:`.problem.Problem.measure`), it is called with the last accepted state and the
+    next before the problem commits the next, and integrates the step between them as
+    :func:`path_work` does, its sub-states solved from the last committed history.
+
+    Parameters
+    ----------
+    settings : the path's solver settings
+    energy : callable, ``energy(evaluation) -> float``: the energy stored at a sub-state
+        plus the energy the step to it dissipates (force length)
+    start_energy : callable, the same of the step's start: the energy stored there (its
+        evaluation's dissipation is its own step's)
+    restart : callable, optional: makes the problem's next evaluation start a new solve
+        (a frictional one's lagged limits, at a sub-state tried again from another start)
+    tolerance : float, of each step's own trapezoid work (or, where that is smaller, of
+        the problem's ``energy_scale`` over a step of one ``parameter_scale``)
+
+    Attributes
+    ----------
+    problem : the problem it measures (set once the problem holding it is made)
+    steps : list of ``(work, released)``, one per step measured
+    jumps : list of ``(t, released)``
+    solves, unresolved : as :class:`PathWork`'s
+    """
+
+    def __init__(self, settings: SolverSettings, energy, start_energy, restart=None,
+                 tolerance: float = 1e-9):
+        self.problem = None
+        self.settings, self.energy, self.tolerance = settings, energy, tolerance
+        self.start_energy, self.restart = start_energy, restart
+        self.steps: list[tuple[float, float]] = []
+        self.jumps: list[tuple[float, float]] = []
+        self.solves = self.unresolved = 0
+
+    def __call__(self, before, after) -> None:
+        problem = self.problem
+        a = _node(problem, before.t, before.q, before.evaluation, self.start_energy)
+        b = _node(problem, after.t, after.q, after.evaluation, self.energy)
+        trapezoid = 0.5 * (a.power + b.power) * (b.t - a.t)
+        floor = problem.energy_scale * abs(b.t - a.t) / problem.parameter_scale
+        integrator = _Integrator(problem, self.settings, SOLVES_PER_STEP, self.energy,
+                                 self.restart)
+        self.steps.append(integrator.step(a, b, self.tolerance * max(abs(trapezoid), floor),
+                                          before.stable and after.stable))
+        self.jumps += integrator.jumps
+        self.solves += integrator.solves
+        self.unresolved += integrator.unresolved
+
+    def work(self, points) -> PathWork | None:
+        """The path's :class:`PathWork` from the steps measured, or None where they are
+        not its steps (a state the follower dropped after it was measured)."""
+        if len(self.steps) != max(0, len(points) - 1):
+            return None
+        steps = np.array(self.steps).reshape(-1, 2)
+        work = np.concatenate([[0.0], np.cumsum(steps[:, 0])])
+        released = np.concatenate([[0.0], np.cumsum(steps[:, 1])])
+        return PathWork(work[:len(points)], released[:len(points)], tuple(self.jumps),
+                        self.solves, self.unresolved)

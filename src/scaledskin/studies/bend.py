@@ -57,7 +57,7 @@ from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import check_max_seconds, number_argument, steps_argument
 from .compression import compiled_newton, data_frame, follow_to
 from .history import friction_path, problem_callables
-from .observables import EnergyBalance, path_balance, scale_contacts, work_done
+from .observables import EnergyBalance, metered, path_balance, scale_contacts, work_done
 from .size import check_size
 
 __all__ = ["LOCK_STIFFENING", "MAX_CELL_TURN", "BendingResult", "bend", "bending_model",
@@ -110,9 +110,10 @@ def bending_problem(model: Model, friction: FrictionPath | None = None) -> Probl
     # a periodic cell's membrane is one pitch: its turn is kappa p
     periodic = model.contact is not None and model.contact.image is not None
     turned = "kappa p" if periodic else "kappa L_m"
-    evaluate_here, energy_here, commit, refine = problem_callables(model, friction)
+    evaluate_here, energy_here, commit, refine, admissible = problem_callables(model, friction)
     return Problem(
         evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
+        admissible=admissible,
         prescribe=prescribe, free=model.free_dofs, scale=model.dof_scale,
         energy_scale=model.energy_scale, bias=lambda q: imperfection,
         parameter_scale=1.0 / length, compiled=compiled_newton(model),
@@ -402,10 +403,12 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
         model = cell_model(design) if periodic else bending_model(build_model(design))
         friction = friction_path(model)
         problem = bending_problem(model, friction)
+        # a frictional cycle's work, integrated step by step as the path goes
+        problem, meter = metered(problem, settings, friction) if cycle else (problem, None)
         length = design.membrane.length
         path, crossed = follow_to(model, problem, to, steps, settings, progress,
                                   lambda p: f"kappa L_m = {p.t * length:.4g}", cycle)
-        balance = path_balance(model, problem, path, settings, refine=cycle)
+        balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter)
     result = _result(design, model, path, to, steps, settings, crossed, friction, cycle,
                      periodic, balance)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:

@@ -34,6 +34,7 @@ from .observables import (
     describe_limit,
     hinge_curvatures,
     limit_crossed,
+    metered,
     path_balance,
     scale_contacts,
     work_done,
@@ -71,9 +72,10 @@ def compression_problem(model: Model, friction: FrictionPath | None = None) -> P
         q[model.driven_dof] = x_end - t
         return q
 
-    evaluate_here, energy_here, commit, refine = problem_callables(model, friction)
+    evaluate_here, energy_here, commit, refine, admissible = problem_callables(model, friction)
     return Problem(
         evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
+        admissible=admissible,
         prescribe=prescribe,
         free=model.free_dofs,
         scale=model.dof_scale,
@@ -119,9 +121,10 @@ def force_problem(model: Model,
         q[load] = t
         return q
 
-    evaluate_here, energy_here, commit, refine = problem_callables(loaded, friction)
+    evaluate_here, energy_here, commit, refine, admissible = problem_callables(loaded, friction)
     return loaded, Problem(
         evaluate=evaluate_here, energy=energy_here, commit=commit, refine=refine,
+        admissible=admissible,
         prescribe=prescribe, free=free, scale=scale,
         energy_scale=loaded.energy_scale, bias=lambda q: imperfection,
         parameter_scale=model.design.membrane.euler_load,
@@ -533,12 +536,15 @@ def compress(design: Design, to: float, steps: int = 100,
             model, problem = force_problem(model, friction)
         else:
             problem = compression_problem(model, friction)
+        # a frictional cycle's work, integrated step by step as the path goes
+        problem, meter = (metered(problem, settings, friction) if cycle and control != "force"
+                          else (problem, None))
         length = design.membrane.length
         path, crossed = follow_to(
             model, problem, to, steps, settings, progress,
             lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}",
             cycle)
-        balance = path_balance(model, problem, path, settings, refine=cycle)
+        balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter)
     result = _result(design, model, path, to, steps, settings, crossed, control,
                      None if friction is None else friction.log, cycle,
                      None if friction is None else friction.history, balance)

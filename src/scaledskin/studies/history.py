@@ -39,7 +39,7 @@ def problem_callables(model: Model, friction: FrictionPath | None):
         def plain_energy(q):
             return energy(model, q)
 
-        return plain_evaluate, plain_energy, None, None
+        return plain_evaluate, plain_energy, None, None, None
 
     fixed = np.setdiff1d(np.arange(model.n_dof), model.free_dofs)
 
@@ -52,5 +52,6 @@ def problem_callables(model: Model, friction: FrictionPath | None):
     def energy_along(q):
         return energy(model, q, friction.history, friction.frozen)
 
-    return evaluate_along, energy_along, friction.commit, friction.refine
+    return (evaluate_along, energy_along, friction.commit, friction.refine,
+            friction.admissible)
 

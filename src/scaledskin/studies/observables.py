@@ -5,17 +5,19 @@ Pure functions of a model and a state vector; the studies and the reports call t
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
 
 from ..model.assembly import Model
 from ..model.energy import element_coordinates
-from ..solve.quadrature import path_work
+from ..solve.quadrature import StepMeter, path_work
 from ..solve.status import Status
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
            "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values",
-           "path_balance", "work_done", "EnergyBalance"]
+           "metered", "path_balance", "step_energy", "stored_energy", "work_done", "EnergyBalance"]
 
 #: an element whose chord is below this fraction of its length is crushed: the model's
 #: validity guard, which no setting switches off (the discrete membrane has left any
@@ -190,23 +192,53 @@ def work_done(model: Model, states: np.ndarray, gradients: np.ndarray) -> np.nda
     return work
 
 
-def path_balance(model: Model, problem, path, settings, refine: bool) -> dict:
+def stored_energy(evaluation) -> float:
+    """The energy stored at a state (the stick springs' with it, and the probe spring's
+    where there is one), force length."""
+    return float(evaluation.stored_energy) + float(getattr(evaluation, "probe_energy", 0.0))
+
+
+def step_energy(evaluation) -> float:
+    """The energy a frictional sub-state balances its work against: the energy stored
+    plus the energy the step to it dissipates (force length)."""
+    terms = getattr(evaluation, "friction", None)
+    return stored_energy(evaluation) + (float(terms.dissipated) if terms is not None else 0.0)
+
+
+def metered(problem, settings, friction) -> tuple:
+    """``(problem, meter)``: a path-dependent problem along the history ``friction``
+    (:class:`~scaledskin.model.friction.FrictionPath`) with a
+    :class:`~scaledskin.solve.quadrature.StepMeter` as its ``measure`` (the meter None, and
+    the problem as it was, for a path-independent one)."""
+    if problem.commit is None or friction is None:
+        return problem, None
+    meter = StepMeter(settings, step_energy, stored_energy, friction.restart)
+    problem = replace(problem, measure=meter)
+    meter.problem = problem
+    return problem, meter
+
+
+def path_balance(model: Model, problem, path, settings, refine: bool,
+                 meter: StepMeter | None = None) -> dict:
     """The work done along a study's path, as the result's fields ``work``, ``released``,
     ``jumps`` and ``work_quadrature``.
 
-    ``refine`` (a load cycle's): a path-independent problem's work integrated between its
-    states to 1e-9 by sub-states, the energy its jumps release apart
-    (:func:`~scaledskin.solve.quadrature.path_work`, ``"adaptive"``). Otherwise, and for a
-    frictional path (whose states depend on its steps), a path under a dead load, or one
+    ``refine`` (a load cycle's): the work integrated between the states to 1e-9 by
+    sub-states, the energy the path's jumps release apart (``"adaptive"``): a
+    path-independent problem's after the path
+    (:func:`~scaledskin.solve.quadrature.path_work`), a frictional one's step by step by
+    its ``meter`` (:func:`metered`). Otherwise, and for a path under a dead load or one
     interrupted, the trapezoid rule over the states (:func:`work_done`, ``"trapezoid"``).
     """
     points = path.points
     loads = any(s.kind == "load" for s in model.elements)
-    if (refine and problem.commit is None and not loads and len(points) > 1
+    if (refine and not loads and len(points) > 1
             and path.status is not Status.INTERRUPTED):
-        work = path_work(problem, points, settings)
-        return {"work": work.work, "released": work.released, "jumps": work.jumps,
-                "work_quadrature": "adaptive"}
+        work = (path_work(problem, points, settings) if problem.commit is None else
+                meter.work(points) if meter is not None else None)
+        if work is not None:
+            return {"work": work.work, "released": work.released, "jumps": work.jumps,
+                    "work_quadrature": "adaptive"}
     n = problem.scale.shape[0]
     states = np.array([p.q for p in points]).reshape(len(points), n)
     gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)

@@ -32,7 +32,7 @@ from ..model.friction import FrictionPath
 from ..solve.newton import SolverSettings
 from ..solve.path import follow_path
 from ..solve.status import Status
-from .observables import EnergyBalance, path_balance
+from .observables import EnergyBalance, metered, path_balance
 
 __all__ = ["LOOP_SETTINGS", "ProbeLoop", "probe_loop"]
 
@@ -114,10 +114,11 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
                            max_cuts=max(settings.max_cuts, LOOP_SETTINGS.max_cuts),
                            max_iterations=max(settings.max_iterations,
                                               LOOP_SETTINGS.max_iterations))
+    problem, meter = metered(problem, settings, friction)  # a frictional loop's, step by step
     targets = np.concatenate([np.linspace(start, stop, steps + 1),
                               np.linspace(stop, start, steps + 1)[1:]])
     path = follow_path(problem, q0, targets, settings, progress=progress)
-    balance = path_balance(probed, problem, path, settings, refine=True)
+    balance = path_balance(probed, problem, path, settings, refine=True, meter=meter)
     balance["jumps"] = tuple((float((t - y0) / membrane.length), r) for t, r in balance["jumps"])
     points = path.points
     states = np.array([p.q for p in points]).reshape(len(points), probed.n_dof)
