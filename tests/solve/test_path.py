@@ -277,3 +277,32 @@ def test_a_stop_request_ends_the_path_interrupted_with_its_states():
         clear_stop()
     assert follow_path(problem, np.zeros(2), TARGETS, SolverSettings()).status is \
         Status.CONVERGED
+
+
+def test_a_step_the_problem_finds_inadmissible_is_cut_short():
+    """``Problem.admissible``: a state that may not end its step (friction's: a contact
+    touched in it) makes the follower cut the step, down to ADMISSIBLE_FLOOR of it. Here
+    x crossing 1/2 inside a step is such an event: the step that crosses it ends up no
+    longer than the floor, and the path goes on to its end."""
+    from dataclasses import replace
+
+    from scaledskin.solve.path import ADMISSIBLE_FLOOR
+
+    base = _smooth()
+    accepted = [0.0]
+
+    def evaluate(q, with_hessian=True):
+        ev = base.evaluate(q, with_hessian)
+        ev.crossed = accepted[-1] < 0.5 <= q[1]
+        return ev
+
+    problem = replace(base, evaluate=evaluate, commit=lambda q, ev: accepted.append(q[1]),
+                      admissible=lambda ev: not ev.crossed)
+    targets = np.linspace(0.0, 2.0, 5)
+    result = follow_path(problem, np.zeros(2), targets, SolverSettings(continuation=False))
+    assert result.status is Status.CONVERGED
+    assert result.points[-1].t == pytest.approx(2.0)
+    x = np.array([p.q[1] for p in result.points])
+    t = np.array([p.t for p in result.points])
+    k = int(np.flatnonzero(x >= 0.5)[0])  # the first state past the event
+    assert t[k] - t[k - 1] <= ADMISSIBLE_FLOOR * 0.5 + 1e-15

@@ -113,3 +113,33 @@ def test_a_path_dependent_problem_is_refused():
                        SolverSettings())
     with pytest.raises(ValueError, match="path-independent"):
         path_work(frictional, path.points, SolverSettings())
+
+
+def test_a_step_meter_integrates_each_step_as_the_path_goes():
+    """A StepMeter as the problem's measure: the follower hands it each step before the
+    problem commits it, and it integrates the step as path_work does after the path (the
+    double well's snaps, here under a problem that commits nothing, so that both see the
+    same potential)."""
+    from dataclasses import replace
+
+    from scaledskin.solve.quadrature import StepMeter
+
+    settings = SolverSettings(continuation=False)
+    committed = []
+    meter = StepMeter(settings, lambda ev: ev.energy, lambda ev: ev.energy)
+    problem = replace(_double_well(), commit=lambda q, ev: committed.append(q[0]),
+                      measure=meter)
+    meter.problem = problem
+    out = np.linspace(-1.9, 2.1, 9)
+    targets = np.concatenate([out, out[::-1][1:]])
+    path = follow_path(problem, np.array([-1.9, -1.2]), targets, settings)
+    assert path.status is Status.CONVERGED and len(committed) == len(path.points)
+    measured = meter.work(path.points)
+    after = path_work(replace(problem, commit=None, measure=None), path.points, settings)
+    # the two share their tolerance differently (a step's own work, the path's): 1e-8
+    released = 0.5 * 1.5**2 + 0.75**2
+    np.testing.assert_allclose(measured.work, after.work, rtol=0, atol=1e-7 * released)
+    np.testing.assert_allclose(measured.released, after.released, rtol=0,
+                               atol=1e-7 * released)
+    assert len(measured.jumps) == 2 and measured.unresolved == 0
+    assert meter.work(path.points[:-1]) is None  # not its path's steps: no answer

@@ -44,6 +44,22 @@ def test_a_compression_cycle_gives_its_work_back_without_friction():
     assert np.abs(trapezoid - (result.energy - result.energy[0])).max() > 1e-4 * peak
 
 
+def test_a_frictional_compression_cycle_closes_its_balance_step_by_step():
+    """The same cycle with mu = 0.3: the work integrated step by step as the path goes
+    (each step's sub-states from its start, the friction history held), and a step in
+    which a contact touches cut short (the contact's slip counts from where its vertex
+    stood at the step's start; over a whole step that was energy dissipated that no work
+    paid for, 1.66e-5 N mm at 20 steps and 6.5e-6 at 40, the balance's residual at the
+    onsets' steps). W = U - U_0 + D at every state, and the skin gives back what it did
+    not dissipate."""
+    result = compress(_six_scales(0.3), to=1.0, steps=20, cycle=True)
+    assert result.status == "converged" and result.work_quadrature == "adaptive"
+    peak = result.work.max()
+    assert np.abs(result.energy_balance).max() < 1e-6 * peak
+    assert result.dissipated_per_cycle >= 0.0
+    assert result.work[-1] == pytest.approx(result.dissipated_per_cycle, abs=1e-6 * peak)
+
+
 def test_a_compression_without_cycle_keeps_the_trapezoid_rule():
     """One way, the work is the trapezoid rule's over the states (a sweep's compressions
     pay for no sub-state): the same states, the balance within its first-order error."""

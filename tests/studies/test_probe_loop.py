@@ -53,8 +53,9 @@ def test_rubbing_scales_make_the_probe_loop_dissipate():
     loop = result.loop
     assert loop.status == "converged"
     assert result.dissipated_per_cycle > 0.0
-    # the loop keeps what friction dissipated (the balance's error, the trapezoid rule's
-    # along stiff contacts, measured 5 % of the dissipation at 40 steps)
+    # the loop keeps what friction dissipated (its work the trapezoid rule's: measured
+    # 5.11 N mm kept where friction dissipated 4.83 at 40 steps, the rule first order at
+    # the snaps and the contacts' releases inside steps)
     kept = loop.work[-1] - (loop.energy[-1] - loop.energy[0])
     assert kept == pytest.approx(result.dissipated_per_cycle, rel=0.1)
     # the work done against friction: the probe pushes harder out than it is pushed back

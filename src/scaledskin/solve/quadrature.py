@@ -53,7 +53,7 @@ RATE_STEP = 1e-6
 #: a frictional sub-state's Newton iterations, in the path's ``max_iterations``
 RETRY_ITERATIONS = 4
 #: sub-states a path may solve, per step of it (past them the rest is the trapezoid's)
-SOLVES_PER_STEP = 100
+SOLVES_PER_STEP = 200
 
 
 class _Node(NamedTuple):
@@ -213,7 +213,7 @@ def _simpson(x: _Node, m: _Node, y: _Node) -> float:
 
 
 def path_work(problem, points, settings: SolverSettings,
-              tolerance: float = 1e-9) -> PathWork:
+              tolerance: float = 1e-8) -> PathWork:
     """The work done along a path of a path-independent problem, each step integrated by
     adaptive Simpson's rule to its share of ``tolerance`` (module docstring).
 
@@ -268,7 +268,9 @@ class StepMeter:
     restart : callable, optional: makes the problem's next evaluation start a new solve
         (a frictional one's lagged limits, at a sub-state tried again from another start)
     tolerance : float, of each step's own trapezoid work (or, where that is smaller, of
-        the problem's ``energy_scale`` over a step of one ``parameter_scale``)
+        the problem's ``energy_scale`` over a step of one ``parameter_scale``); the
+        sub-states, :data:`SOLVES_PER_STEP` a step, as in :func:`path_work`, a step
+        spending what the steps before it left
 
     Attributes
     ----------
@@ -279,13 +281,14 @@ class StepMeter:
     """
 
     def __init__(self, settings: SolverSettings, energy, start_energy, restart=None,
-                 tolerance: float = 1e-9):
+                 tolerance: float = 1e-8):
         self.problem = None
         self.settings, self.energy, self.tolerance = settings, energy, tolerance
         self.start_energy, self.restart = start_energy, restart
         self.steps: list[tuple[float, float]] = []
         self.jumps: list[tuple[float, float]] = []
         self.solves = self.unresolved = 0
+        self.left = 0  # sub-states the steps so far left unspent, for the steps to come
 
     def __call__(self, before, after) -> None:
         problem = self.problem
@@ -293,12 +296,14 @@ class StepMeter:
         b = _node(problem, after.t, after.q, after.evaluation, self.energy)
         trapezoid = 0.5 * (a.power + b.power) * (b.t - a.t)
         floor = problem.energy_scale * abs(b.t - a.t) / problem.parameter_scale
-        integrator = _Integrator(problem, self.settings, SOLVES_PER_STEP, self.energy,
+        self.left += SOLVES_PER_STEP
+        integrator = _Integrator(problem, self.settings, self.left, self.energy,
                                  self.restart)
         self.steps.append(integrator.step(a, b, self.tolerance * max(abs(trapezoid), floor),
                                           before.stable and after.stable))
         self.jumps += integrator.jumps
         self.solves += integrator.solves
+        self.left -= integrator.solves
         self.unresolved += integrator.unresolved
 
     def work(self, points) -> PathWork | None:

@@ -223,7 +223,7 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
     """The work done along a study's path, as the result's fields ``work``, ``released``,
     ``jumps`` and ``work_quadrature``.
 
-    ``refine`` (a load cycle's): the work integrated between the states to 1e-9 by
+    ``refine`` (a load cycle's): the work integrated between the states to 1e-8 by
     sub-states, the energy the path's jumps release apart (``"adaptive"``): a
     path-independent problem's after the path
     (:func:`~scaledskin.solve.quadrature.path_work`), a frictional one's step by step by

@@ -12,13 +12,16 @@ reports ``F_T*`` against ``delta_T*`` in path order, the work done through the p
 energy friction dissipated and the balance ``W - (U - U_0) - D`` per state, with ``U`` the
 skin's stored energy and the probe spring's (the work is done at the spring's far end).
 
-Where the probe path crosses a bifurcation (the C to S branch switch of a buckled strip,
-:attr:`ProbeLoop.snaps`) inside a step, the follower leaves the lost branch by a descent
-at the step's end: a kink of the reactions that the trapezoid rule integrates to first
-order. Measured on three scales per face (``tests/studies/test_probe_loop.py``, 40 probe
-steps): the frictionless loop gives its work back to 0.031 N mm of a peak of 63 (the first
-step's switch, 0.024 of it); with ``mu = 0.3`` the loop keeps 4.56 N mm where friction
-dissipated 4.34.
+A frictionless loop's work is integrated between its states
+(:func:`~scaledskin.solve.quadrature.path_work`), the energy its jumps release counted
+apart (``released``: where the probe pushes a scale past another, the skin snaps at one
+probe position). Measured on three scales per face (``tests/studies/test_probe_loop.py``,
+40 probe steps): ``W = U - U_0 + R`` to 2e-8 of the peak work at every state, the loop
+taking 0.058 N mm that its snaps released (the trapezoid rule over the states had given
+-0.031, the wrong sign: first order across the kinks). A frictional loop's work stays the
+trapezoid rule's (see :func:`probe_loop`): with ``mu = 0.3`` the loop dissipated 4.83 N mm
+and kept 5.11, its balance 0.29 N mm at the end (4e-3 of the peak work; 0.15 at 80 steps,
+first order), the snaps and the contacts' releases inside steps.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ from ..model.friction import FrictionPath
 from ..solve.newton import SolverSettings
 from ..solve.path import follow_path
 from ..solve.status import Status
-from .observables import EnergyBalance, metered, path_balance
+from .observables import EnergyBalance, path_balance
 
 __all__ = ["LOOP_SETTINGS", "ProbeLoop", "probe_loop"]
 
@@ -114,11 +117,15 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
                            max_cuts=max(settings.max_cuts, LOOP_SETTINGS.max_cuts),
                            max_iterations=max(settings.max_iterations,
                                               LOOP_SETTINGS.max_iterations))
-    problem, meter = metered(problem, settings, friction)  # a frictional loop's, step by step
     targets = np.concatenate([np.linspace(start, stop, steps + 1),
                               np.linspace(stop, start, steps + 1)[1:]])
     path = follow_path(problem, q0, targets, settings, progress=progress)
-    balance = path_balance(probed, problem, path, settings, refine=True, meter=meter)
+    # a frictional loop's work stays the trapezoid rule's: integrated step by step (a
+    # StepMeter) it was measured to take 4 times as long (370 s against 86, three scales
+    # per face with mu = 0.3, 40 steps) and to close the balance no better (0.31 N mm
+    # of a peak work of 66 either way), its sub-states failing at the contacts' releases
+    # and at the snap where three contacts give way to one
+    balance = path_balance(probed, problem, path, settings, refine=True)
     balance["jumps"] = tuple((float((t - y0) / membrane.length), r) for t, r in balance["jumps"])
     points = path.points
     states = np.array([p.q for p in points]).reshape(len(points), probed.n_dof)
