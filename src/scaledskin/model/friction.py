@@ -87,7 +87,8 @@ Energy
 Path
     A frictional path is followed in steps of its parameter only (no arc-length
     continuation: its trial states on copies of the path would need copies of the
-    history).
+    history), and a step in which a contact touches is cut short
+    (:meth:`FrictionPath.admissible`).
 """
 
 from __future__ import annotations
@@ -473,7 +474,7 @@ class FrictionPath:
         test_energy_balance.py), whose contacts only stick: at 20 steps the cycle
         dissipated 1.66e-5 N mm, at 40 steps 6.5e-6, all of it at the onsets' steps; with
         them cut to 1e-3 of a step, nothing (55 states instead of 43), and the balance
-        closes to 5e-8 of the work done."""
+        closes to 4e-9 of the work done."""
         terms = getattr(evaluation, "friction", None)
         return terms is None or not bool(np.any(terms.touched))
 

@@ -55,7 +55,7 @@ class Problem:
         steps its history there, and every later evaluation starts from it.
     admissible : callable, optional
         ``admissible(evaluation) -> bool`` at a converged state: False where the state
-        may not end its step (friction's: a contact that touched too early in the step),
+        may not end its step (friction's: a contact touched in the step),
         and the follower cuts the step (down to :data:`~.path.ADMISSIBLE_FLOOR` of it).
     measure : callable, optional
         ``measure(before, after)``, called by the path follower with the last accepted

@@ -29,9 +29,9 @@ def friction_path(model: Model) -> FrictionPath | None:
 
 
 def problem_callables(model: Model, friction: FrictionPath | None):
-    """``(evaluate, energy, commit, refine)`` for a :class:`~scaledskin.solve.problem.
-    Problem` of ``model`` along the history ``friction`` (None: frictionless, ``commit``
-    and ``refine`` None)."""
+    """``(evaluate, energy, commit, refine, admissible)`` for a
+    :class:`~scaledskin.solve.problem.Problem` of ``model`` along the history ``friction``
+    (None: frictionless, the last three None)."""
     if friction is None:
         def plain_evaluate(q, with_hessian=True):
             return evaluate(model, q, with_hessian)
