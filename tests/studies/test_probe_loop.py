@@ -53,10 +53,12 @@ def test_rubbing_scales_make_the_probe_loop_dissipate():
     loop = result.loop
     assert loop.status == "converged"
     assert result.dissipated_per_cycle > 0.0
-    # the loop keeps what friction dissipated (its work the trapezoid rule's: measured
-    # 5.11 N mm kept where friction dissipated 4.83 at 40 steps, the rule first order at
-    # the snaps and the contacts' releases inside steps)
-    kept = loop.work[-1] - (loop.energy[-1] - loop.energy[0])
+    # the loop keeps what friction dissipated and its snaps released (its work the
+    # trapezoid rule's, first order at the contacts' releases inside steps: measured
+    # 4.97 N mm kept where friction dissipated 4.83 at 40 steps); a snap at one probe
+    # position releases energy, never takes it
+    assert loop.jumps and all(released > 0.0 for _, released in loop.jumps)
+    kept = loop.work[-1] - (loop.energy[-1] - loop.energy[0]) - loop.released_per_cycle
     assert kept == pytest.approx(result.dissipated_per_cycle, rel=0.1)
     # the work done against friction: the probe pushes harder out than it is pushed back
     turn = int(np.argmin(loop.delta_T_star))

@@ -47,7 +47,9 @@ STALL_CUTS = 4
 
 class PathPoint(NamedTuple):
     """One converged state: parameter ``t``, DOFs ``q``, its ``evaluation``, the Newton
-    iterations it took, whether its tangent is positive definite, its contact count."""
+    iterations it took, whether its tangent is positive definite, its contact count, and
+    the step in ``t`` that reached it as a ``fraction`` of the step requested (1 for a
+    start, an arc-length step's state, a snap's)."""
 
     t: float
     q: np.ndarray
@@ -55,6 +57,7 @@ class PathPoint(NamedTuple):
     iterations: int
     stable: bool
     contacts: int = 0
+    fraction: float = 1.0
 
 
 class Fold(NamedTuple):
@@ -320,7 +323,8 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
             if bifurcated:
                 contacts = _contact_count(result.evaluation)
             _accept(problem, points, PathPoint(t, result.q, result.evaluation,
-                                               result.iterations, stable, contacts))
+                                               result.iterations, stable, contacts,
+                                               abs(h / nominal)))
             # an extrapolation across a switch overshoots: start the history anew
             history = [points[-1]] if bifurcated else history[-2:] + [points[-1]]
             verdict = stop(points[-1]) if stop is not None else None

@@ -45,9 +45,11 @@ __all__ = ["NARROWEST", "PathWork", "StepMeter", "path_work"]
 #: the narrowest piece of a step the halving makes, as a fraction of the step: a piece as
 #: narrow as this whose energy change is not its work holds a jump of the path
 NARROWEST = 1e-9
-#: a step of the path shorter than this, in ``parameter_scale``, is taken as one narrow
-#: piece (the follower cut it that short at a jump it could not step across)
-NARROW_STEP = 1e-8
+#: a step of the path shorter than this fraction of the step requested
+#: (:attr:`.path.PathPoint.fraction`) is taken as one narrow piece: the follower cut it
+#: that short at a jump it could not step across (below half the floor of its cuts at a
+#: frictional touch, :data:`.path.ADMISSIBLE_FLOOR`, so that such a step is never one)
+NARROW_FRACTION = 1e-4
 #: the parameter difference for the prescribed DOFs' rates, in ``parameter_scale``
 RATE_STEP = 1e-6
 #: a frictional sub-state's Newton iterations, in the path's ``max_iterations``
@@ -152,11 +154,18 @@ class _Integrator:
                 return _node(problem, t, result.q, result.evaluation, self.energy)
         return None
 
-    def step(self, a: _Node, b: _Node, tolerance: float, stable: bool) -> tuple[float, float]:
-        """The work over one step and the energy its jumps released (one jump a step: at
-        the piece that released the most, with the step's whole release)."""
+    def step(self, a: _Node, b: _Node, tolerance: float, stable: bool,
+             narrow: bool = False) -> tuple[float, float]:
+        """The work over one step (``narrow``: one narrow piece, :data:`NARROW_FRACTION`)
+        and the energy its jumps released (one jump a step: at the piece that released the
+        most, with the step's whole release)."""
         self.pieces, self.threshold = [], tolerance
-        work, released = self.integrate(a, b, tolerance, stable)
+        if narrow:
+            return self.record(*self.narrow((a, b)))
+        return self.record(*self.integrate(a, b, tolerance, stable))
+
+    def record(self, work: float, released: float) -> tuple[float, float]:
+        """A step's work and release, its jump noted."""
         if self.pieces:
             where = max(self.pieces, key=lambda piece: abs(piece[1]))[0]
             self.jumps.append((where, released))
@@ -164,8 +173,6 @@ class _Integrator:
 
     def integrate(self, a, b, tolerance, stable):
         trapezoid = 0.5 * (a.power + b.power) * (b.t - a.t)
-        if abs(b.t - a.t) <= NARROW_STEP * self.problem.parameter_scale:
-            return self.narrow((a, b))
         settings = self.settings if stable else replace(self.settings,
                                                         stability_check=False)
         m = self.settle(a, b, settings)
@@ -194,15 +201,16 @@ class _Integrator:
         return w1 + w2, r1 + r2
 
     def narrow(self, nodes):
-        """A piece as narrow as :data:`NARROWEST` of its step (or a step shorter than
-        :data:`NARROW_STEP`), given by its ``nodes`` in order: each interval between them
-        by the trapezoid rule, and one whose energy change is not its work by more than
-        the step's tolerance is a jump, its energy drop released."""
+        """A piece as narrow as :data:`NARROWEST` of its step (or a step the follower cut
+        below :data:`NARROW_FRACTION`), given by its ``nodes`` in order: each interval between them
+        by the trapezoid rule, and one whose energy falls by more than its work and the
+        step's tolerance is a jump, its energy drop released (an energy that rises across
+        one is no jump's: it stays in the balance)."""
         work = released = 0.0
         for u, v in zip(nodes, nodes[1:], strict=False):
             trapezoid = 0.5 * (u.power + v.power) * (v.t - u.t)
             work += trapezoid
-            if abs(v.energy - u.energy - trapezoid) > self.threshold:
+            if u.energy - v.energy + trapezoid > self.threshold and u.energy > v.energy:
                 released += u.energy - v.energy
                 self.pieces.append((0.5 * (u.t + v.t), u.energy - v.energy))
         return work, released
@@ -245,7 +253,8 @@ def path_work(problem, points, settings: SolverSettings,
     for i in range(1, k):
         share = tolerance * scale * (lengths[i - 1] / travel if travel else 1.0)
         stable = points[i - 1].stable and points[i].stable
-        w, r = integrator.step(nodes[i - 1], nodes[i], share, stable)
+        w, r = integrator.step(nodes[i - 1], nodes[i], share, stable,
+                               points[i].fraction < NARROW_FRACTION)
         work[i], released[i] = work[i - 1] + w, released[i - 1] + r
     return PathWork(work, released, tuple(integrator.jumps), integrator.solves,
                     integrator.unresolved)
@@ -300,7 +309,8 @@ class StepMeter:
         integrator = _Integrator(problem, self.settings, self.left, self.energy,
                                  self.restart)
         self.steps.append(integrator.step(a, b, self.tolerance * max(abs(trapezoid), floor),
-                                          before.stable and after.stable))
+                                          before.stable and after.stable,
+                                          after.fraction < NARROW_FRACTION))
         self.jumps += integrator.jumps
         self.solves += integrator.solves
         self.left -= integrator.solves

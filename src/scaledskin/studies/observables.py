@@ -12,7 +12,7 @@ from scipy.integrate import cumulative_trapezoid
 
 from ..model.assembly import Model
 from ..model.energy import element_coordinates
-from ..solve.quadrature import StepMeter, path_work
+from ..solve.quadrature import NARROW_FRACTION, StepMeter, path_work
 from ..solve.status import Status
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
@@ -219,7 +219,7 @@ def metered(problem, settings, friction) -> tuple:
 
 
 def path_balance(model: Model, problem, path, settings, refine: bool,
-                 meter: StepMeter | None = None) -> dict:
+                 meter: StepMeter | None = None, dissipated=None) -> dict:
     """The work done along a study's path, as the result's fields ``work``, ``released``,
     ``jumps`` and ``work_quadrature``.
 
@@ -228,7 +228,13 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
     path-independent problem's after the path
     (:func:`~scaledskin.solve.quadrature.path_work`), a frictional one's step by step by
     its ``meter`` (:func:`metered`). Otherwise, and for a path under a dead load or one
-    interrupted, the trapezoid rule over the states (:func:`work_done`, ``"trapezoid"``).
+    interrupted, the trapezoid rule over the states (:func:`work_done`, ``"trapezoid"``);
+    a frictional cycle's without a meter with its jumps apart, from ``dissipated`` (the
+    energy friction dissipated up to each state): a step the follower cut below
+    :data:`~scaledskin.solve.quadrature.NARROW_FRACTION` of its requested step whose
+    energy stored and dissipated falls by more than its trapezoid work and 1e-8 of the
+    path's released the drop (the trapezoid's few ``P`` kept in ``W``; a rise is no jump's
+    and stays in the balance).
     """
     points = path.points
     loads = any(s.kind == "load" for s in model.elements)
@@ -242,8 +248,21 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
     n = problem.scale.shape[0]
     states = np.array([p.q for p in points]).reshape(len(points), n)
     gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)
-    return {"work": work_done(model, states, gradients),
-            "released": np.zeros(len(points)), "jumps": (), "work_quadrature": "trapezoid"}
+    work = work_done(model, states, gradients)
+    released, jumps = np.zeros(len(points)), []
+    if refine and dissipated is not None and len(points) > 1:
+        energy = np.array([stored_energy(p.evaluation) for p in points]) + np.asarray(
+            dissipated[:len(points)])
+        steps = np.diff(work)
+        scale = float(np.abs(steps).sum())
+        for i in np.flatnonzero([p.fraction < NARROW_FRACTION for p in points[1:]]) + 1:
+            drop = energy[i - 1] - energy[i]
+            if drop + steps[i - 1] > 1e-8 * scale and drop > 0.0:
+                released[i] = energy[i - 1] - energy[i]
+                jumps.append((0.5 * (points[i - 1].t + points[i].t), float(released[i])))
+        released = np.cumsum(released)
+    return {"work": work, "released": released, "jumps": tuple(jumps),
+            "work_quadrature": "trapezoid"}
 
 
 class EnergyBalance:

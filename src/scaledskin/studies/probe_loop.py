@@ -19,9 +19,11 @@ probe position). Measured on three scales per face (``tests/studies/test_probe_l
 40 probe steps): ``W = U - U_0 + R`` to 2e-8 of the peak work at every state, the loop
 taking 0.058 N mm that its snaps released (the trapezoid rule over the states had given
 -0.031, the wrong sign: first order across the kinks). A frictional loop's work stays the
-trapezoid rule's (see :func:`probe_loop`): with ``mu = 0.3`` the loop dissipated 4.83 N mm
-and kept 5.11, its balance 0.29 N mm at the end (4e-3 of the peak work; 0.15 at 80 steps,
-first order), the snaps and the contacts' releases inside steps.
+trapezoid rule's (see :func:`probe_loop`), with its jumps apart where the follower cut a
+step short across them (:func:`~.observables.path_balance`): with ``mu = 0.3`` the loop
+dissipated 4.83 N mm, its two snaps (three contacts giving way to one) released 0.141, and
+its balance was 0.14 N mm at the end (2e-3 of the peak work; 0.24 at most), the contacts'
+releases inside steps.
 """
 
 from __future__ import annotations
@@ -125,7 +127,8 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
     # per face with mu = 0.3, 40 steps) and to close the balance no better (0.31 N mm
     # of a peak work of 66 either way), its sub-states failing at the contacts' releases
     # and at the snap where three contacts give way to one
-    balance = path_balance(probed, problem, path, settings, refine=True)
+    balance = path_balance(probed, problem, path, settings, refine=True,
+                           dissipated=friction.log if friction is not None else None)
     balance["jumps"] = tuple((float((t - y0) / membrane.length), r) for t, r in balance["jumps"])
     points = path.points
     states = np.array([p.q for p in points]).reshape(len(points), probed.n_dof)
