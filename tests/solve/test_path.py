@@ -306,3 +306,6 @@ def test_a_step_the_problem_finds_inadmissible_is_cut_short():
     t = np.array([p.t for p in result.points])
     k = int(np.flatnonzero(x >= 0.5)[0])  # the first state past the event
     assert t[k] - t[k - 1] <= ADMISSIBLE_FLOOR * 0.5 + 1e-15
+    # each state knows the part of its requested step that reached it
+    assert result.points[k].fraction == pytest.approx((t[k] - t[k - 1]) / 0.5)
+    assert result.points[1].fraction == 1.0
