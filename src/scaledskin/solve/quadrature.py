@@ -14,10 +14,11 @@ inside it (the sub-states; Newton from the state before, with the path's stabili
 descent, so that each is the stable equilibrium the quasi-static path passes): a step whose
 Simpson and trapezoid estimates agree to its share of the tolerance takes one sub-state;
 elsewhere the step is halved where the estimates disagree, which closes in on a kink, until
-each piece meets its share. A piece narrower than :data:`NARROWEST` of its step whose
-energy change is not its work is a jump: its energy drop is counted as released (the
+each piece meets its share. A piece narrower than :data:`NARROWEST` of its step (or a
+step the follower cut below :data:`NARROW_FRACTION` of the step requested) whose energy
+falls by more than its work is a jump: its energy drop is counted as released (the
 trapezoid of its few ``P`` stays in the work, so that the balance keeps what is left, at
-most ``|P| NARROWEST h``). The path itself is not changed: its states, and what the
+most ``|P| NARROWEST h``; an energy that rises is no jump's and stays in the balance). The path itself is not changed: its states, and what the
 studies report of them, stay those of the follower.
 
 A path-dependent problem (friction's history, committed state by state) is integrated
