@@ -53,7 +53,9 @@ def test_a_frictional_compression_cycle_closes_its_balance_step_by_step():
     onsets' steps). W = U - U_0 + D at every state, and the skin gives back what it did
     not dissipate."""
     result = compress(_six_scales(0.3), to=1.0, steps=20, cycle=True)
-    assert result.status == "converged" and result.work_quadrature == "adaptive"
+    # a frictional sub-state may fail to converge, its piece left to the trapezoid rule
+    # and counted (one here)
+    assert result.status == "converged" and result.work_quadrature.startswith("adaptive")
     peak = result.work.max()
     assert np.abs(result.energy_balance).max() < 1e-6 * peak
     assert result.dissipated_per_cycle >= 0.0

@@ -18,8 +18,9 @@ each piece meets its share. A piece narrower than :data:`NARROWEST` of its step 
 step the follower cut below :data:`NARROW_FRACTION` of the step requested) whose energy
 falls by more than its work is a jump: its energy drop is counted as released (the
 trapezoid of its few ``P`` stays in the work, so that the balance keeps what is left, at
-most ``|P| NARROWEST h``; an energy that rises is no jump's and stays in the balance). The path itself is not changed: its states, and what the
-studies report of them, stay those of the follower.
+most ``|P| NARROWEST h``; an energy that rises is no jump's and stays in the balance).
+The path itself is not changed: its states, and what the studies report of them, stay
+those of the follower.
 
 A path-dependent problem (friction's history, committed state by state) is integrated
 step by step as the follower accepts each state, before the problem commits it

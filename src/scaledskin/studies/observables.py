@@ -221,7 +221,8 @@ def metered(problem, settings, friction) -> tuple:
 def path_balance(model: Model, problem, path, settings, refine: bool,
                  meter: StepMeter | None = None, dissipated=None) -> dict:
     """The work done along a study's path, as the result's fields ``work``, ``released``,
-    ``jumps`` and ``work_quadrature``.
+    ``jumps`` and ``work_quadrature`` (``"adaptive"``, with the number of pieces left to
+    the trapezoid rule where a sub-state did not converge, or ``"trapezoid"``).
 
     ``refine`` (a load cycle's): the work integrated between the states to 1e-8 by
     sub-states, the energy the path's jumps release apart (``"adaptive"``): a
@@ -243,8 +244,11 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
         work = (path_work(problem, points, settings) if problem.commit is None else
                 meter.work(points) if meter is not None else None)
         if work is not None:
+            left = work.unresolved  # pieces left to the trapezoid rule (a failed sub-state)
             return {"work": work.work, "released": work.released, "jumps": work.jumps,
-                    "work_quadrature": "adaptive"}
+                    "work_quadrature": "adaptive" + (
+                        f" ({left} piece{'s' if left > 1 else ''} by the trapezoid rule)"
+                        if left else "")}
     n = problem.scale.shape[0]
     states = np.array([p.q for p in points]).reshape(len(points), n)
     gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)
