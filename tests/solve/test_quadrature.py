@@ -143,3 +143,11 @@ def test_a_step_meter_integrates_each_step_as_the_path_goes():
                                atol=1e-7 * released)
     assert len(measured.jumps) == 2 and measured.unresolved == 0
     assert meter.work(path.points[:-1]) is None  # not its path's steps: no answer
+
+
+def test_only_a_drop_beyond_the_work_is_a_jumps_release():
+    from scaledskin.solve.quadrature import released_across
+
+    assert released_across(2.0, 1.0, 0.1, 1e-6) == 1.0  # energy lost at a fixed parameter
+    assert released_across(1.0, 2.0, 0.1, 1e-6) == 0.0  # a rise is no jump's
+    assert released_across(1.1, 1.0, -0.1, 1e-6) == 0.0  # the drop is the work given back

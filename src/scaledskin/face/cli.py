@@ -40,13 +40,14 @@ def _fail(message: str, code: int = 2) -> None:
 EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL, EXIT_OUTPUT, EXIT_INTERRUPTED = 1, 2, 3, 4, 130
 
 
-def _cycle_energy(result, force: str, length: str) -> str:
+def _cycle_energy(result, force: str, length: str, lead: str = "; ",
+                  tail: str = " over the cycle") -> str:
     """A load cycle's energies for the closing line: what friction dissipated, and what
     the path's jumps released where the work was integrated between the states."""
     released = result.released_per_cycle
-    return (f"; dissipated {result.dissipated_per_cycle:.4g} {force} {length}"
+    return (f"{lead}dissipated {result.dissipated_per_cycle:.4g} {force} {length}"
             + (f", released {released:.4g} {force} {length} in snaps" if released else "")
-            + " over the cycle")
+            + tail)
 
 
 def _fail_unless_converged(study: str, result) -> None:
@@ -320,8 +321,7 @@ def landscape_command(design_file: Path, star: float, steps: int, out: Path, cyc
     if result.loop is not None:
         units = design.units
         loop = f"; the loop {result.loop.status}" + (
-            _cycle_energy(result.loop, units.force, units.length).replace(";", ",", 1)
-            .removesuffix(" over the cycle")
+            _cycle_energy(result.loop, units.force, units.length, lead=", ", tail="")
             if result.loop.dissipated_per_cycle is not None else "")
     click.echo(f"{result.status}{jam}: modes {modes or 'none'}{loop}; "
                f"files in {out}")

@@ -19,7 +19,7 @@ from numba import njit
 
 from . import linalg
 
-__all__ = ["NewtonResult", "SolverSettings", "newton", "shifted_step"]
+__all__ = ["NewtonResult", "SolverSettings", "is_stable", "newton", "shifted_step"]
 
 MAX_STEP = 0.2  # largest scaled Newton step: 20 % of L_m in position, 0.2 rad in rotation
 
@@ -107,6 +107,14 @@ class NewtonResult(NamedTuple):
     started_unstable: bool = False
     definite: bool | None = None
     finite: bool = True
+
+
+def is_stable(result: NewtonResult) -> bool:
+    """Whether a converged solve's state is stable: its last factorisation's verdict, or
+    (no iteration needed) a Cholesky test of its tangent."""
+    if result.definite is not None:
+        return result.definite
+    return linalg.cholesky(result.evaluation.tangent) is not None
 
 
 def shifted_step(matrix, rhs: np.ndarray):

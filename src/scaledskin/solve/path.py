@@ -26,7 +26,7 @@ from . import linalg
 from .arclength import corrector, parameter_rate
 from .interrupt import clear_stop, request_stop, stop_reason
 from .minimize import descend
-from .newton import NewtonResult, SolverSettings, newton
+from .newton import NewtonResult, SolverSettings, is_stable, newton
 from .problem import Problem
 from .status import Status
 
@@ -92,12 +92,6 @@ class PathResult:
 
 def _solve(problem: Problem, q_start, t, settings) -> NewtonResult:
     return newton(problem, problem.prescribe(q_start, t), settings)
-
-
-def _is_stable(result: NewtonResult) -> bool:
-    if result.definite is not None:
-        return result.definite
-    return linalg.cholesky(result.evaluation.tangent) is not None
 
 
 def _leave_unstable(problem, result, settings):
@@ -210,7 +204,7 @@ def follow_path(problem: Problem, q_start: np.ndarray, targets: np.ndarray,
             status = Status.DIVERGED if first.finite else Status.NONFINITE
             return end(status, f"no equilibrium at the start {problem.where(targets[0])}")
         _accept(problem, points, PathPoint(float(targets[0]), first.q, first.evaluation,
-                                           first.iterations, _is_stable(first),
+                                           first.iterations, is_stable(first),
                                            _contact_count(first.evaluation)))
         return _follow(problem, targets, settings, progress, stop, points, state, budget, end)
     except KeyboardInterrupt:
@@ -304,7 +298,7 @@ def _follow(problem, targets, settings, progress, stop, points, state, budget, e
                     history = [points[-1]]
                     h, consecutive, cuts_here = nominal, 0, 0
                     continue
-            stable = _is_stable(result)  # reported even when not acted upon
+            stable = is_stable(result)  # reported even when not acted upon
             # the descent already left the lost branch (a contact onset, which also makes
             # the predicted tangent indefinite, is not a bifurcation)
             lost = bool(result.started_unstable and stable and settings.stability_check
@@ -621,7 +615,7 @@ def _snap(problem, settings, points, first, state, budget, stop, sign, t_fail, k
         return Status.JAMMED, (f"locked at {problem.where(start.t)}: the path turns back there and "
                                "neither Newton nor an energy descent finds an equilibrium "
                                "beyond it")
-    stable = _is_stable(result)
+    stable = is_stable(result)
     if not stable:
         result, stable = _leave_unstable(problem, result, settings)
     _accept(problem, points, PathPoint(t, result.q, result.evaluation, result.iterations,

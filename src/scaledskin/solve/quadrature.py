@@ -37,15 +37,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import linalg
 from .interrupt import stop_reason
 from .minimize import descend
-from .newton import SolverSettings, newton
+from .newton import SolverSettings, is_stable, newton
 
-__all__ = ["NARROWEST", "PathWork", "StepMeter", "path_work"]
+__all__ = ["NARROWEST", "NARROW_FRACTION", "PathWork", "StepMeter", "path_work",
+           "released_across"]
 
 #: the narrowest piece of a step the halving makes, as a fraction of the step: a piece as
-#: narrow as this whose energy change is not its work holds a jump of the path
+#: narrow as this whose energy falls by more than its work holds a jump of the path
 NARROWEST = 1e-9
 #: a step of the path shorter than this fraction of the step requested
 #: (:attr:`.path.PathPoint.fraction`) is taken as one narrow piece: the follower cut it
@@ -79,8 +79,7 @@ class PathWork:
     released : (k,) array, the energy released in the path's jumps up to each state,
         force length (the balance ``W = U - U_0 + released`` of a frictionless path)
     jumps : tuple of (float, float), each jump's parameter value and the energy it
-        released (negative where a step of the path landed on a branch of higher energy
-        than the one the quasi-static path was on: the follower's step, not the physics)
+        released (:func:`released_across`)
     solves : int, the sub-states solved
     unresolved : int, the pieces left to the trapezoid rule (a sub-state that did not
         converge, the budget of :data:`SOLVES_PER_STEP` spent, a stop requested)
@@ -111,10 +110,13 @@ def _node(problem, t: float, q: np.ndarray, evaluation, energy=_potential) -> _N
     return _Node(float(t), q, power, float(energy(evaluation)))
 
 
-def _stable(result) -> bool:
-    if result.definite is not None:
-        return result.definite
-    return linalg.cholesky(result.evaluation.tangent) is not None
+def released_across(before: float, after: float, work: float, threshold: float) -> float:
+    """The energy a jump released across a piece too narrow to resolve: the drop of the
+    energy from ``before`` to ``after`` where it exceeds the piece's ``work`` by more than
+    ``threshold``, else 0 (an energy that rises is no jump's: it stays in the balance; the
+    piece's work stays in ``W``, so the balance keeps what is left)."""
+    drop = before - after
+    return drop if drop > 0.0 and drop + work > threshold else 0.0
 
 
 class _Integrator:
@@ -140,17 +142,18 @@ class _Integrator:
         self.solves += 1
         t = 0.5 * (x.t + y.t)
         problem = self.problem
+        if self.restart is not None:
+            # a frictional solve's iterations depend erratically on its start (the lagged
+            # limits' refinements): measured on a probe loop with mu = 0.3, a sub-state
+            # whose solves failed in 40 iterations from all three converged in 58 from the
+            # first
+            settings = replace(settings, max_iterations=RETRY_ITERATIONS
+                               * self.settings.max_iterations)
         for start in (x.q, 0.5 * (x.q + y.q), y.q):
             if self.restart is not None:
                 self.restart()
-                # a frictional solve's iterations depend erratically on its start (the
-                # lagged limits' refinements): measured on a probe loop with mu = 0.3, a
-                # sub-state whose solves failed in 40 iterations from all three converged
-                # in 58 from the first
-                settings = replace(settings, max_iterations=RETRY_ITERATIONS
-                                   * self.settings.max_iterations)
             result = newton(problem, problem.prescribe(start, t), settings)
-            if result.converged and settings.stability_check and not _stable(result):
+            if result.converged and settings.stability_check and not is_stable(result):
                 result = descend(problem, result.q, settings)
             if result.converged:
                 return _node(problem, t, result.q, result.evaluation, self.energy)
@@ -212,9 +215,10 @@ class _Integrator:
         for u, v in zip(nodes, nodes[1:], strict=False):
             trapezoid = 0.5 * (u.power + v.power) * (v.t - u.t)
             work += trapezoid
-            if u.energy - v.energy + trapezoid > self.threshold and u.energy > v.energy:
-                released += u.energy - v.energy
-                self.pieces.append((0.5 * (u.t + v.t), u.energy - v.energy))
+            drop = released_across(u.energy, v.energy, trapezoid, self.threshold)
+            if drop:
+                released += drop
+                self.pieces.append((0.5 * (u.t + v.t), drop))
         return work, released
 
 

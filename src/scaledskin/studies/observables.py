@@ -12,7 +12,7 @@ from scipy.integrate import cumulative_trapezoid
 
 from ..model.assembly import Model
 from ..model.energy import element_coordinates
-from ..solve.quadrature import NARROW_FRACTION, StepMeter, path_work
+from ..solve.quadrature import NARROW_FRACTION, StepMeter, path_work, released_across
 from ..solve.status import Status
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
@@ -260,9 +260,9 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
         steps = np.diff(work)
         scale = float(np.abs(steps).sum())
         for i in np.flatnonzero([p.fraction < NARROW_FRACTION for p in points[1:]]) + 1:
-            drop = energy[i - 1] - energy[i]
-            if drop + steps[i - 1] > 1e-8 * scale and drop > 0.0:
-                released[i] = energy[i - 1] - energy[i]
+            released[i] = released_across(energy[i - 1], energy[i], steps[i - 1],
+                                          1e-8 * scale)
+            if released[i]:
                 jumps.append((0.5 * (points[i - 1].t + points[i].t), float(released[i])))
         released = np.cumsum(released)
     return {"work": work, "released": released, "jumps": tuple(jumps),
