@@ -126,7 +126,7 @@ def test_a_step_meter_integrates_each_step_as_the_path_goes():
 
     settings = SolverSettings(continuation=False)
     committed = []
-    meter = StepMeter(settings, lambda ev: ev.energy, lambda ev: ev.energy)
+    meter = StepMeter(settings, lambda ev: ev.energy, lambda ev, start=False: {})
     problem = replace(_double_well(), commit=lambda q, ev: committed.append(q[0]),
                       measure=meter)
     meter.problem = problem
@@ -151,3 +151,43 @@ def test_only_a_drop_beyond_the_work_is_a_jumps_release():
     assert released_across(2.0, 1.0, 0.1, 1e-6) == 1.0  # energy lost at a fixed parameter
     assert released_across(1.0, 2.0, 0.1, 1e-6) == 0.0  # a rise is no jump's
     assert released_across(1.1, 1.0, -0.1, 1e-6) == 0.0  # the drop is the work given back
+
+
+def test_a_step_meter_integrates_the_dissipation_on_its_sub_states():
+    """The energy a contact dissipates, ``integral of L ds``, integrated on the meter's
+    sub-states: on the smooth path of the first test (x from 0 to ``x(2)``), a contact
+    whose Coulomb limit is ``L = 1 + x^2`` and whose slip is ``s = x`` dissipates
+    ``x + x^3 / 3`` exactly; the trapezoid rule over the path's four states, the
+    follower's own count, is second order."""
+    from dataclasses import replace
+
+    from scaledskin.solve.quadrature import StepMeter
+
+    problem = one_dof_problem(
+        lambda q: float(0.5 * K * (q[1] - q[0]) ** 2 + 0.5 * q[1] ** 4),
+        lambda q: np.array([-K * (q[1] - q[0]), K * (q[1] - q[0]) + 2.0 * q[1] ** 3]),
+        lambda q: K + 6.0 * q[1] ** 2)
+    settings = SolverSettings()
+    states = {}  # an evaluation's DOF x, for the fake contact (the evaluation lacks q)
+
+    def slips(evaluation, start=False):
+        x = states[id(evaluation)]
+        return {"contact": (1.0 + x**2, x)}  # slips from a fixed origin: their differences
+
+    def evaluate(q, with_hessian=True):
+        evaluation = problem.evaluate(q, with_hessian)
+        states[id(evaluation)] = float(q[1])
+        return evaluation
+
+    meter = StepMeter(settings, lambda ev: ev.energy, slips)
+    metered = replace(problem, evaluate=evaluate, commit=lambda q, ev: None, measure=meter)
+    meter.problem = metered
+    path = follow_path(metered, np.zeros(2), np.linspace(0.0, 2.0, 5), settings)
+    assert path.status is Status.CONVERGED
+    measured = meter.work(path.points)
+    x = np.array([p.q[1] for p in path.points])
+    exact = x + x**3 / 3.0
+    np.testing.assert_allclose(measured.dissipated, exact, rtol=0, atol=1e-7 * exact[-1])
+    limits = 1.0 + x**2
+    trapezoid = float(np.sum(0.5 * (limits[1:] + limits[:-1]) * np.diff(x)))
+    assert abs(trapezoid - exact[-1]) > 1e-3 * exact[-1]  # what it mends

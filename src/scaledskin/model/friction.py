@@ -113,6 +113,8 @@ STICK_SLIP = 1e-6
 LAGGED = True
 #: how closely the held limits must match the converged state's, of the largest
 LIMIT_TOLERANCE = 1e-6
+#: the same for a sub-state of a step's quadrature (:meth:`FrictionPath.restart`)
+SUBSTATE_LIMIT_TOLERANCE = 1e-8
 #: refinements of the held limits after which a solve lets each iterate hold its own
 #: (the consistent tangent's Newton finishes what a slowly contracting fixed point would)
 REFINES = 3
@@ -206,6 +208,8 @@ class FrictionTerms(NamedTuple):
     coulomb: np.ndarray = np.zeros(0)
     #: per contact, whether it touched in the step (apart at the last state)
     touched: np.ndarray = np.zeros(0, dtype=bool)
+    #: per contact, the length it slipped in the step (``|g - g_e|``, 0 in stick)
+    slips: np.ndarray = np.zeros(0)
 
     def history(self, q: np.ndarray, before: FrictionHistory) -> FrictionHistory:
         """The history this state leaves when it is accepted."""
@@ -369,7 +373,7 @@ class FrictionSet:
         return FrictionTerms(dofs, gradient, tangent, coupling,
                              float(np.sum(0.5 * k_t * elastic**2)), float(np.sum(potential)),
                              keys, returned, slipping, force, normal, limit, dissipated,
-                             coulomb, touched)
+                             coulomb, touched, np.abs(slip))
 
     def potential(self, q: np.ndarray, table: ContactTable | None,
                   history: FrictionHistory, frozen: dict | None) -> float:
@@ -429,6 +433,8 @@ class FrictionPath:
     #: retry after a failed solve: the extrapolation may have been what failed)
     solves_since_commit: int = 0
     plain: bool = False
+    #: how closely this solve's held limits must match its state's (:meth:`refine`)
+    tolerance: float = LIMIT_TOLERANCE
 
     @classmethod
     def start(cls, q0: np.ndarray, lagged: bool = LAGGED) -> FrictionPath:
@@ -474,15 +480,31 @@ class FrictionPath:
         test_energy_balance.py), whose contacts only stick: at 20 steps the cycle
         dissipated 1.66e-5 N mm, at 40 steps 6.5e-6, all of it at the onsets' steps; with
         them cut to 1e-3 of a step, nothing (55 states instead of 43), and the balance
-        closes to 4e-9 of the work done."""
+        closes to 4e-9 of the work done.
+
+        Nor a contact released in the step: a contact of the last state whose vertex is on
+        no edge of the same polygon now (one handed over to the next edge is not
+        released). Its slip in the step up to the release dissipated energy that the
+        step's end, where it is gone, does not count: measured on the probe loop of three
+        scales per face with ``mu = 0.3`` (``tests/studies/test_probe_loop.py``), 0.2 N mm
+        at one release inside a whole step, where friction dissipated 4.8 over the loop."""
         terms = getattr(evaluation, "friction", None)
-        return terms is None or not bool(np.any(terms.touched))
+        if terms is not None and bool(np.any(terms.touched)):
+            return False
+        held = {key[:5] for key in self.history.anchors}  # (A, B, polygons, vertex)
+        return held <= {key[:5] for key in (terms.keys if terms is not None else ())}
 
     def restart(self) -> None:
-        """Start the next evaluation's solve anew, at the same prescribed DOFs too (a solve
-        tried again from another start: :class:`~scaledskin.solve.quadrature.StepMeter`'s
-        sub-states)."""
-        self.solve_key = b""
+        """Start the next evaluation's solve anew, at the same prescribed DOFs too, its
+        limits refined to :data:`SUBSTATE_LIMIT_TOLERANCE` until the next commit (a
+        sub-state of :class:`~scaledskin.solve.quadrature.StepMeter`, tried again from
+        another start). Why so close: the state a solve reaches moves with the limits it
+        settles for, and where a scale slides, along the soft direction of the skin.
+        Measured on the probe loop of three scales per face with ``mu = 0.3``: sub-states a
+        step apart, settled within ``LIMIT_TOLERANCE``, slipped 4.37279e-4 and 4.37241e-4
+        mm, their energies 2e-8 N mm apart, and the halving of the step's quadrature chased
+        that difference down to its narrowest pieces for 4,300 sub-states."""
+        self.solve_key, self.tolerance = b"", SUBSTATE_LIMIT_TOLERANCE
 
     def refine(self, evaluation) -> bool:
         """At a converged state of the lagged potential: the Coulomb limits its normal
@@ -493,7 +515,7 @@ class FrictionPath:
             return False
         scale = float(np.max(terms.coulomb, initial=0.0))
         used = np.array([self.lagged.get(k, 0.0) for k in terms.keys])
-        if not np.abs(terms.coulomb - used).max() > LIMIT_TOLERANCE * scale:
+        if not np.abs(terms.coulomb - used).max() > self.tolerance * scale:
             return False
         self.refines += 1
         if self.refines > REFINES:  # a slow fixed point (strong friction): each iterate
@@ -510,6 +532,7 @@ class FrictionPath:
 
     def commit(self, q: np.ndarray, evaluation) -> None:
         self.solves_since_commit, self.solve_key = 0, b""  # the next solve starts anew
+        self.tolerance = LIMIT_TOLERANCE
         terms = getattr(evaluation, "friction", None)
         if terms is None:
             self.history = FrictionHistory(np.array(q, dtype=float), {},

@@ -353,9 +353,10 @@ def _result(design, model, path: PathResult, to, steps, settings, crossed,
         scale_rotation=turn, relative_rotation=relative,
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
         membrane_strain=np.array([model.beams.max_strain(p.q) for p in pts]),
-        **(balance if balance is not None else {"work": work_done(model, states, gradients)}),
-        dissipated=(np.array(friction.log[:len(pts)]) if friction is not None
-                    else np.zeros(len(pts))),
+        **(balance if balance is not None else {
+            "work": work_done(model, states, gradients),
+            "dissipated": (np.array(friction.log[:len(pts)]) if friction is not None
+                           else np.zeros(len(pts)))}),
         cycle=bool(cycle), periodic=bool(periodic),
         status=path.status, message=path.message, cuts=path.cuts, jam=jam,
         requested_to=float(to), requested_steps=int(steps), settings=settings)
@@ -408,7 +409,8 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
         length = design.membrane.length
         path, crossed = follow_to(model, problem, to, steps, settings, progress,
                                   lambda p: f"kappa L_m = {p.t * length:.4g}", cycle)
-        balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter)
+        balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter,
+                               dissipated=None if friction is None else friction.log)
     result = _result(design, model, path, to, steps, settings, crossed, friction, cycle,
                      periodic, balance)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:

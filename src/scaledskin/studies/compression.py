@@ -357,9 +357,9 @@ def _result(design, model, path: PathResult, to, steps, settings,
         contact_energy=np.array([e.contact_energy for e in ev]),
         **(balance if balance is not None else {"work": work_done(
             model, np.array([p.q for p in pts]).reshape(len(pts), model.n_dof),
-            np.array([e.gradient for e in ev]).reshape(len(pts), model.n_dof))}),
-        dissipated=(np.array(dissipated[:len(pts)]) if dissipated is not None
-                    else np.zeros(len(pts))),
+            np.array([e.gradient for e in ev]).reshape(len(pts), model.n_dof)),
+            "dissipated": (np.array(dissipated[:len(pts)]) if dissipated is not None
+                           else np.zeros(len(pts)))}),
         cycle=bool(cycle),
         mid_deflection=(model.midpoint.heights(np.array([p.q for p in pts])) - mid0
                         if pts else np.zeros(0)),
@@ -544,7 +544,8 @@ def compress(design: Design, to: float, steps: int = 100,
             model, problem, to, steps, settings, progress,
             lambda p: f"delta_L* = {_shortening_force(model, p, control)[0] / length:.4g}",
             cycle)
-        balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter)
+        balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter,
+                               dissipated=None if friction is None else friction.log)
     result = _result(design, model, path, to, steps, settings, crossed, control,
                      None if friction is None else friction.log, cycle,
                      None if friction is None else friction.history, balance)

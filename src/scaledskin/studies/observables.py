@@ -17,7 +17,7 @@ from ..solve.status import Status
 
 __all__ = ["CRUSHED_CHORD", "adjacent_pairs", "scale_contacts", "classify_mode", "closed_gaps",
            "curvature_profile", "hinge_curvatures", "limit_crossed", "limit_values",
-           "metered", "path_balance", "step_energy", "stored_energy", "work_done", "EnergyBalance"]
+           "metered", "path_balance", "step_slips", "stored_energy", "work_done", "EnergyBalance"]
 
 #: an element whose chord is below this fraction of its length is crushed: the model's
 #: validity guard, which no setting switches off (the discrete membrane has left any
@@ -198,11 +198,17 @@ def stored_energy(evaluation) -> float:
     return float(evaluation.stored_energy) + float(getattr(evaluation, "probe_energy", 0.0))
 
 
-def step_energy(evaluation) -> float:
-    """The energy a frictional sub-state balances its work against: the energy stored
-    plus the energy the step to it dissipates (force length)."""
+def step_slips(evaluation, start: bool = False) -> dict:
+    """Per frictional contact of a state, ``{key: (Coulomb limit, slip)}``: the limit
+    ``mu F_n`` it held (force) and the length it slipped in the step to the state
+    (``start``: of the step's start, whose slips are its own step's, so 0); empty without
+    friction."""
     terms = getattr(evaluation, "friction", None)
-    return stored_energy(evaluation) + (float(terms.dissipated) if terms is not None else 0.0)
+    if terms is None:
+        return {}
+    slips = np.zeros(len(terms.keys)) if start else terms.slips
+    return dict(zip(terms.keys, zip(terms.limit.tolist(), slips.tolist(), strict=True),
+                    strict=True))
 
 
 def metered(problem, settings, friction) -> tuple:
@@ -212,7 +218,7 @@ def metered(problem, settings, friction) -> tuple:
     the problem as it was, for a path-independent one)."""
     if problem.commit is None or friction is None:
         return problem, None
-    meter = StepMeter(settings, step_energy, stored_energy, friction.restart)
+    meter = StepMeter(settings, stored_energy, step_slips, friction.restart)
     problem = replace(problem, measure=meter)
     meter.problem = problem
     return problem, meter
@@ -220,22 +226,24 @@ def metered(problem, settings, friction) -> tuple:
 
 def path_balance(model: Model, problem, path, settings, refine: bool,
                  meter: StepMeter | None = None, dissipated=None) -> dict:
-    """The work done along a study's path, as the result's fields ``work``, ``released``,
-    ``jumps`` and ``work_quadrature`` (``"adaptive"``, with the number of pieces left to
-    the trapezoid rule where a sub-state did not converge, or ``"trapezoid"``).
+    """The work done along a study's path, as the result's fields ``work``,
+    ``dissipated``, ``released``, ``jumps`` and ``work_quadrature`` (``"adaptive"``, with
+    the number of pieces left to the trapezoid rule where a sub-state did not converge, or
+    ``"trapezoid"``).
 
     ``refine`` (a load cycle's): the work integrated between the states to 1e-8 by
     sub-states, the energy the path's jumps release apart (``"adaptive"``): a
     path-independent problem's after the path
     (:func:`~scaledskin.solve.quadrature.path_work`), a frictional one's step by step by
-    its ``meter`` (:func:`metered`). Otherwise, and for a path under a dead load or one
+    its ``meter`` (:func:`metered`), the energy friction dissipated integrated on the same
+    sub-states. Otherwise, and for a path under a dead load or one
     interrupted, the trapezoid rule over the states (:func:`work_done`, ``"trapezoid"``);
     a frictional cycle's without a meter with its jumps apart, from ``dissipated`` (the
     energy friction dissipated up to each state): a step the follower cut below
     :data:`~scaledskin.solve.quadrature.NARROW_FRACTION` of its requested step whose
     energy stored and dissipated falls by more than its trapezoid work and 1e-8 of the
     path's released the drop (the trapezoid's few ``P`` kept in ``W``; a rise is no jump's
-    and stays in the balance).
+    and stays in the balance); ``dissipated`` is then the path's own (zeros: None).
     """
     points = path.points
     loads = any(s.kind == "load" for s in model.elements)
@@ -245,7 +253,8 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
                 meter.work(points) if meter is not None else None)
         if work is not None:
             left = work.unresolved  # pieces left to the trapezoid rule (a failed sub-state)
-            return {"work": work.work, "released": work.released, "jumps": work.jumps,
+            return {"work": work.work, "dissipated": work.dissipated,
+                    "released": work.released, "jumps": work.jumps,
                     "work_quadrature": "adaptive" + (
                         f" ({left} piece{'s' if left > 1 else ''} by the trapezoid rule)"
                         if left else "")}
@@ -254,6 +263,8 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
     gradients = np.array([p.evaluation.gradient for p in points]).reshape(states.shape)
     work = work_done(model, states, gradients)
     released, jumps = np.zeros(len(points)), []
+    slid = (np.array(dissipated[:len(points)], dtype=float) if dissipated is not None
+            else np.zeros(len(points)))
     if refine and dissipated is not None and len(points) > 1:
         energy = np.array([stored_energy(p.evaluation) for p in points]) + np.asarray(
             dissipated[:len(points)])
@@ -265,7 +276,7 @@ def path_balance(model: Model, problem, path, settings, refine: bool,
             if released[i]:
                 jumps.append((0.5 * (points[i - 1].t + points[i].t), float(released[i])))
         released = np.cumsum(released)
-    return {"work": work, "released": released, "jumps": tuple(jumps),
+    return {"work": work, "dissipated": slid, "released": released, "jumps": tuple(jumps),
             "work_quadrature": "trapezoid"}
 
 

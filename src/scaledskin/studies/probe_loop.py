@@ -37,7 +37,7 @@ from ..model.friction import FrictionPath
 from ..solve.newton import SolverSettings
 from ..solve.path import follow_path
 from ..solve.status import Status
-from .observables import EnergyBalance, path_balance
+from .observables import EnergyBalance, metered, path_balance
 
 __all__ = ["LOOP_SETTINGS", "ProbeLoop", "probe_loop"]
 
@@ -121,13 +121,9 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
                                               LOOP_SETTINGS.max_iterations))
     targets = np.concatenate([np.linspace(start, stop, steps + 1),
                               np.linspace(stop, start, steps + 1)[1:]])
+    problem, meter = metered(problem, settings, friction)  # a frictional loop's, step by step
     path = follow_path(problem, q0, targets, settings, progress=progress)
-    # a frictional loop's work stays the trapezoid rule's: integrated step by step (a
-    # StepMeter) it was measured to take 4 times as long (370 s against 86, three scales
-    # per face with mu = 0.3, 40 steps) and to close the balance no better (0.31 N mm
-    # of a peak work of 66 either way), its sub-states failing at the contacts' releases
-    # and at the snap where three contacts give way to one
-    balance = path_balance(probed, problem, path, settings, refine=True,
+    balance = path_balance(probed, problem, path, settings, refine=True, meter=meter,
                            dissipated=friction.log if friction is not None else None)
     balance["jumps"] = tuple((float((t - y0) / membrane.length), r) for t, r in balance["jumps"])
     points = path.points
@@ -140,8 +136,6 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
         energy=np.array([p.evaluation.stored_energy + p.evaluation.probe_energy
                          for p in points]),
         **balance,
-        dissipated=(np.array(friction.log[:len(points)]) if friction is not None
-                    else np.zeros(len(points))),
         n_contacts=np.array([p.contacts for p in points], dtype=int),
         snaps=tuple((b - y0) / membrane.length for b in path.bifurcations),
         status=path.status, message=path.message, states=tuple(p.q for p in points))
