@@ -114,6 +114,30 @@ def test_a_contact_that_touches_in_the_step_is_marked_and_its_step_not_admissibl
     assert pressed.admissible(type("Trial", (), {"friction": terms})())
 
 
+def test_a_contact_released_in_the_step_makes_its_step_not_admissible():
+    """From a state where the tip pressed into the block and slid, a trial that lifts it
+    off: the contact is gone, and its slip up to the release dissipated energy that the
+    step's end does not count, so the follower cuts the step short; a trial where the tip
+    stays pressed in, or where its vertex is handed over to another edge of the same
+    block, keeps the contact."""
+    fs = _block_and_tip(mu=0.3)
+    pressed = _state(0.5, 1e-3)
+    terms, _ = _terms(fs, pressed, FrictionPath.start(pressed).history)
+    assert len(terms.keys) == 1
+    path = FrictionPath.start(pressed)
+    path.commit(pressed, type("Accepted", (), {"friction": terms})())
+    lifted, _ = _terms(fs, _state(0.5, -1e-3), path.history)
+    assert lifted.keys == ()
+    assert not path.admissible(type("Trial", (), {"friction": lifted})())
+    assert not path.admissible(type("Trial", (), {"friction": None})())  # none at all
+    still, _ = _terms(fs, _state(0.5 + 1e-4, 1e-3), path.history)
+    assert path.admissible(type("Trial", (), {"friction": still})())
+    key = terms.keys[0]
+    handed = key[:5] + (key[5] + 1,)  # the same vertex on the block's next edge
+    over = still._replace(keys=(handed,), touched=np.zeros(1, dtype=bool))
+    assert path.admissible(type("Trial", (), {"friction": over})())
+
+
 def _slide_cycle(mu: float, depth: float, travel: float, stick_slip: float = S0,
                  steps: int = 10):
     """The tip pressed into the block at a fixed depth and moved by ``travel`` along its

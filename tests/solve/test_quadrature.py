@@ -191,3 +191,23 @@ def test_a_step_meter_integrates_the_dissipation_on_its_sub_states():
     limits = 1.0 + x**2
     trapezoid = float(np.sum(0.5 * (limits[1:] + limits[:-1]) * np.diff(x)))
     assert abs(trapezoid - exact[-1]) > 1e-3 * exact[-1]  # what it mends
+
+
+def test_a_sub_state_keeps_to_its_steps_contacts():
+    """A sub-state belongs to its step where its frictional contacts are the step's: each
+    that both ends have, and none that neither has (a contact that touches or lets go in
+    the step is one end's). Newton from a step's start was measured to land, half a
+    frictional step on, where one contact had let go and another touched: another branch,
+    0.085 N mm below the step's."""
+    from scaledskin.solve.quadrature import _Integrator, _Node
+
+    def node(*keys):
+        return _Node(0.0, np.zeros(1), 0.0, 0.0, {k: (1.0, 0.0) for k in keys})
+
+    integrator = _Integrator(None, SolverSettings(), 0)
+    integrator.step(node("held", "lets go"), node("held", "touches"), 0.0, True, narrow=True)
+    assert integrator.between(node("held", "lets go"))
+    assert integrator.between(node("held", "lets go", "touches"))
+    assert integrator.between(node("held"))
+    assert not integrator.between(node("lets go", "touches"))  # "held" is gone
+    assert not integrator.between(node("held", "elsewhere"))

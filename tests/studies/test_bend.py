@@ -174,11 +174,12 @@ def test_rubbing_scales_make_a_hysteresis_loop_and_dissipate():
     """Imbricated plates bent past engagement and back, rubbing (mu = 0.2): each tip slides
     along the next plate, against friction both ways, so the loading moment stands above
     the unloading one at the same curvature, the cycle dissipates energy and the work done
-    on the skin is not given back. The balance W = U - U_0 + D closes to the trapezoid
-    rule's error at every state, within 1e-6 of the work done (issue 21; measured 1.4e-7
-    with friction, 2.7e-7 without). The turn reverses the friction within a slip of
-    2 s0: a near jump of the moment, resolved by the cycle's short first step back
-    (1.3e-6, the same at 20 and 40 steps, with the turn inside a whole step)."""
+    on the skin is not given back. The balance W = U - U_0 + D, the work and the
+    dissipation integrated step by step on the same sub-states, closes within 1e-6 of the
+    work done at every state (issue 21; measured 2e-9 with friction, 1e-10 without; the
+    trapezoid rule over the states had given 1.4e-7 and 2.7e-7). The turn reverses the
+    friction within a slip of 2 s0: a near jump of the moment, resolved by the cycle's
+    short first step back."""
     rubbing = bend(imbricated_chain(0.2), to=0.1, steps=20, cycle=True)
     plain = bend(imbricated_chain(0.0), to=0.1, steps=20, cycle=True)
     assert rubbing.status.value == plain.status.value == "converged"

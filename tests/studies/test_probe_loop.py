@@ -48,18 +48,27 @@ def test_a_frictionless_loop_goes_back_to_its_start_and_gives_its_work_back():
 
 @pytest.mark.slow
 def test_rubbing_scales_make_the_probe_loop_dissipate():
+    """With mu = 0.3 the loop's work and dissipation are integrated step by step on the
+    same sub-states (``StepMeter``): W = U - U_0 + D + R at every state, to 1e-6 of the
+    peak work (measured 8.7e-7 at 40 steps: the trapezoid rule over the states had left
+    0.24 N mm of a peak work of 66, 3.6e-3, first order at the contacts' releases inside
+    steps and at the kinks of the contact-free stretch past the mirrored mode). What the
+    loop keeps is what friction dissipated and its snaps released."""
     result = scaledskin.landscape(three_scales(0.3), end_shortening_star=0.1, steps=40,
                                   cycle=True)
     loop = result.loop
     assert loop.status == "converged"
+    assert loop.work_quadrature.startswith("adaptive")
     assert result.dissipated_per_cycle > 0.0
-    # the loop keeps what friction dissipated and its snaps released (its work the
-    # trapezoid rule's, first order at the contacts' releases inside steps: measured
-    # 4.97 N mm kept where friction dissipated 4.83 at 40 steps); a snap at one probe
-    # position releases energy, never takes it
+    peak = loop.work.max()
+    assert np.abs(loop.energy_balance).max() < 1e-6 * peak
+    # a snap at one probe position releases energy, never takes it: two where the probe
+    # pushes a scale past another (three contacts giving way to one), each way
     assert loop.jumps and all(released > 0.0 for _, released in loop.jumps)
-    kept = loop.work[-1] - (loop.energy[-1] - loop.energy[0]) - loop.released_per_cycle
-    assert kept == pytest.approx(result.dissipated_per_cycle, rel=0.1)
+    assert max(released for _, released in loop.jumps) > 1e-3 * peak
+    kept = loop.work[-1] - (loop.energy[-1] - loop.energy[0])
+    assert kept == pytest.approx(result.dissipated_per_cycle + loop.released_per_cycle,
+                                 abs=1e-6 * peak)
     # the work done against friction: the probe pushes harder out than it is pushed back
     turn = int(np.argmin(loop.delta_T_star))
     x = 0.5 * (loop.delta_T_star[0] + loop.delta_T_star[turn])

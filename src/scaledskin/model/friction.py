@@ -82,12 +82,17 @@ Energy
     The stored energy adds the stick springs' ``k_t g_e**2 / 2``; the dissipated energy is
     accumulated over the path (:class:`FrictionPath`), each step's slip weighted by the mean
     of the Coulomb limit ``mu F_n`` at its two ends (the trapezoid rule, as the work done on
-    the skin is summed; exact where the normal force holds).
+    the skin is summed; exact where the normal force holds). A load cycle integrates it
+    instead on the sub-states of each step, as it does the work
+    (:class:`~scaledskin.solve.quadrature.StepMeter`). The stick spring follows the normal
+    force, so its energy changes by ``g_e**2 / (2 s0) dL`` (at most ``s0 dL / 2``) when the
+    limit ``L`` does, and no force does that work: the law's share of a cycle's balance,
+    which vanishes with ``s0``.
 
 Path
     A frictional path is followed in steps of its parameter only (no arc-length
     continuation: its trial states on copies of the path would need copies of the
-    history), and a step in which a contact touches is cut short
+    history), and a step in which a contact touches or is released is cut short
     (:meth:`FrictionPath.admissible`).
 """
 
@@ -500,10 +505,11 @@ class FrictionPath:
         sub-state of :class:`~scaledskin.solve.quadrature.StepMeter`, tried again from
         another start). Why so close: the state a solve reaches moves with the limits it
         settles for, and where a scale slides, along the soft direction of the skin.
-        Measured on the probe loop of three scales per face with ``mu = 0.3``: sub-states a
-        step apart, settled within ``LIMIT_TOLERANCE``, slipped 4.37279e-4 and 4.37241e-4
-        mm, their energies 2e-8 N mm apart, and the halving of the step's quadrature chased
-        that difference down to its narrowest pieces for 4,300 sub-states."""
+        Measured on the probe loop of three scales per face with ``mu = 0.3``: two
+        sub-states 1e-10 of a step apart, settled within ``LIMIT_TOLERANCE``, had slipped
+        4.37279e-4 and 4.37241e-4 mm, their energies 2e-8 N mm apart, and the halving of
+        the step's quadrature chased that difference down to its narrowest pieces for
+        4,300 sub-states; settled to 1e-8 (and 1e-10), the step took 3."""
         self.solve_key, self.tolerance = b"", SUBSTATE_LIMIT_TOLERANCE
 
     def refine(self, evaluation) -> bool:

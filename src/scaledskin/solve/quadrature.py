@@ -26,8 +26,14 @@ A path-dependent problem (friction's history, committed state by state) is integ
 step by step as the follower accepts each state, before the problem commits it
 (:class:`StepMeter`, :attr:`.problem.Problem.measure`): its sub-states are then each the
 step from the last committed state to a parameter inside the step, the state the follower
-would have reached had its step ended there, and their energy is the energy stored plus
-the energy the step to them dissipates.
+would have reached had its step ended there. The energy friction dissipates is
+integrated on the same sub-states, ``L ds`` contact by contact (:func:`_dissipation`: the
+path's own count, the trapezoid rule in the slip, is second order where a slide's normal
+force changes), and a step is halved until both integrals meet its tolerance. A sub-state
+keeps to the step's contacts (none that neither end has, each that both have), and its
+Coulomb limits are settled closer than the path's (:meth:`~scaledskin.model.friction.
+FrictionPath.restart`): two sub-states a step apart otherwise differed by what the limits'
+tolerance lets a sliding scale move, and the halving chased that difference.
 """
 
 from __future__ import annotations
@@ -182,7 +188,6 @@ class _Integrator:
             return None
         self.solves += 1
         t = 0.5 * (x.t + y.t)
-        problem = self.problem
         if self.restart is not None:
             # a frictional solve's iterations depend erratically on its start (the lagged
             # limits' refinements): measured on a probe loop with mu = 0.3, a sub-state

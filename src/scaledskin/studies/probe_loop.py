@@ -18,12 +18,18 @@ apart (``released``: where the probe pushes a scale past another, the skin snaps
 probe position). Measured on three scales per face (``tests/studies/test_probe_loop.py``,
 40 probe steps): ``W = U - U_0 + R`` to 2e-8 of the peak work at every state, the loop
 taking 0.058 N mm that its snaps released (the trapezoid rule over the states had given
--0.031, the wrong sign: first order across the kinks). A frictional loop's work stays the
-trapezoid rule's (see :func:`probe_loop`), with its jumps apart where the follower cut a
-step short across them (:func:`~.observables.path_balance`): with ``mu = 0.3`` the loop
-dissipated 4.83 N mm, its two snaps (three contacts giving way to one) released 0.141, and
-its balance was 0.14 N mm at the end (2e-3 of the peak work; 0.24 at most), the contacts'
-releases inside steps.
+-0.031, the wrong sign: first order across the kinks). A frictional loop's work and
+dissipation are integrated step by step as the path goes, on the same sub-states
+(:class:`~scaledskin.solve.quadrature.StepMeter`): with ``mu = 0.3`` the loop dissipated
+4.99 N mm, its two snaps (three contacts giving way to one) released 0.141, and ``W = U -
+U_0 + D + R`` closed to 5.7e-5 N mm at every state, 8.7e-7 of the peak work of 66 (the
+trapezoid rule over the states had left 0.24 N mm, at the contacts' releases inside steps
+and the kinks of the contact-free stretch past the mirrored mode). What is left, -2.3e-5
+N mm at the loop's end: +3.3e-5 at the snaps' four narrow steps (the trapezoid work of a
+step the follower cut to 1e-5 of its length) and -5.3e-5 along the slides, where the stick
+springs stiffen with the normal force and no force pays for it (``g_e**2 / (2 s0) dL``
+summed over the states, :mod:`~scaledskin.model.friction`). 170 s against 44 by the
+trapezoid rule.
 """
 
 from __future__ import annotations
