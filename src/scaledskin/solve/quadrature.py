@@ -32,8 +32,8 @@ path's own count, the trapezoid rule in the slip, is second order where a slide'
 force changes), and a step is halved until both integrals meet its tolerance. A sub-state
 keeps to the step's contacts (none that neither end has, each that both have), and its
 Coulomb limits are settled closer than the path's (:meth:`~scaledskin.model.friction.
-FrictionPath.restart`): two sub-states a step apart otherwise differed by what the limits'
-tolerance lets a sliding scale move, and the halving chased that difference.
+FrictionPath.restart`): two sub-states at almost one parameter otherwise differed by what
+the limits' tolerance lets a sliding scale move, and the halving chased that difference.
 """
 
 from __future__ import annotations
@@ -93,13 +93,13 @@ class PathWork:
     work : (k,) array, the work done from the first state to each, force length
     released : (k,) array, the energy released in the path's jumps up to each state,
         force length (the balance ``W = U - U_0 + released`` of a frictionless path)
-    dissipated : (k,) array, the energy friction dissipated up to each state, integrated
-        on the same sub-states (:func:`_dissipation`; zeros without friction)
     jumps : tuple of (float, float), each jump's parameter value and the energy it
         released (:func:`released_across`)
     solves : int, the sub-states solved
     unresolved : int, the pieces left to the trapezoid rule (a sub-state that did not
         converge, the budget of :data:`SOLVES_PER_STEP` spent, a stop requested)
+    dissipated : (k,) array, the energy friction dissipated up to each state, integrated
+        on the same sub-states (:func:`_dissipation`; zeros without friction)
     """
 
     work: np.ndarray
@@ -107,7 +107,7 @@ class PathWork:
     jumps: tuple[tuple[float, float], ...]
     solves: int
     unresolved: int
-    dissipated: np.ndarray | None = None
+    dissipated: np.ndarray
 
 
 def _rate(problem, q: np.ndarray, t: float) -> np.ndarray:
@@ -342,7 +342,7 @@ def path_work(problem, points, settings: SolverSettings,
     k = len(nodes)
     work, released = np.zeros(k), np.zeros(k)
     if k < 2:
-        return PathWork(work, released, (), 0, 0)
+        return PathWork(work, released, (), 0, 0, np.zeros(k))
     lengths = np.abs(np.diff([n.t for n in nodes]))
     scale = sum(abs(0.5 * (a.power + b.power) * (b.t - a.t))
                 for a, b in zip(nodes, nodes[1:], strict=False))
