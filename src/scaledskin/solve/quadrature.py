@@ -265,12 +265,13 @@ class _Integrator:
         trapezoid = 0.5 * (a.power + b.power) * (b.t - a.t)
         settings = self.settings if stable else replace(self.settings,
                                                         stability_check=False)
+        slid = _dissipation(a, b)  # the trapezoid rule's
         m = self.settle(a, b, settings)
         if m is None:
             self.unresolved += 1
-            return trapezoid, _dissipation(a, b), 0.0
+            return trapezoid, slid, 0.0
         whole = _simpson(a, m, b), _dissipation(a, b, m)
-        if abs(whole[0] - trapezoid) + abs(whole[1] - _dissipation(a, b)) <= tolerance:
+        if abs(whole[0] - trapezoid) + abs(whole[1] - slid) <= tolerance:
             return whole[0], whole[1], 0.0
         narrowest = NARROWEST * abs(b.t - a.t)
         return self.piece(a, m, b, whole, tolerance, narrowest, settings)

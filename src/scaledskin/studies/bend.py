@@ -57,7 +57,7 @@ from ..solve.status import Status, StudyArgumentError, StudyFailed
 from .arguments import check_max_seconds, number_argument, steps_argument
 from .compression import compiled_newton, data_frame, follow_to
 from .history import friction_path, problem_callables
-from .observables import EnergyBalance, metered, path_balance, scale_contacts, work_done
+from .observables import EnergyBalance, metered, path_balance, scale_contacts
 from .size import check_size
 
 __all__ = ["LOCK_STIFFENING", "MAX_CELL_TURN", "BendingResult", "bend", "bending_model",
@@ -326,9 +326,10 @@ class BendingResult(EnergyBalance):
         return data_frame(self.columns())
 
 
-def _result(design, model, path: PathResult, to, steps, settings, crossed,
-            friction: FrictionPath | None = None, cycle: bool = False,
-            periodic: bool = False, balance: dict | None = None) -> BendingResult:
+def _result(design, model, path: PathResult, to, steps, settings, crossed, cycle: bool,
+            periodic: bool, balance: dict) -> BendingResult:
+    """The study's result from its path; ``balance`` its energy fields
+    (:func:`~.observables.path_balance`)."""
     pts = path.points
     ev = [p.evaluation for p in pts]
     states = np.array([p.q for p in pts]) if pts else np.zeros((0, model.n_dof))
@@ -353,10 +354,7 @@ def _result(design, model, path: PathResult, to, steps, settings, crossed,
         scale_rotation=turn, relative_rotation=relative,
         states=tuple(p.q for p in pts), contacts=tuple(e.contacts for e in ev),
         membrane_strain=np.array([model.beams.max_strain(p.q) for p in pts]),
-        **(balance if balance is not None else {
-            "work": work_done(model, states, gradients),
-            "dissipated": (np.array(friction.log[:len(pts)]) if friction is not None
-                           else np.zeros(len(pts)))}),
+        **balance,
         cycle=bool(cycle), periodic=bool(periodic),
         status=path.status, message=path.message, cuts=path.cuts, jam=jam,
         requested_to=float(to), requested_steps=int(steps), settings=settings)
@@ -411,8 +409,8 @@ def bend(design: Design, to: float, steps: int = 100, settings: SolverSettings |
                                   lambda p: f"kappa L_m = {p.t * length:.4g}", cycle)
         balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter,
                                dissipated=None if friction is None else friction.log)
-    result = _result(design, model, path, to, steps, settings, crossed, friction, cycle,
-                     periodic, balance)
+    result = _result(design, model, path, to, steps, settings, crossed, cycle, periodic,
+                     balance)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)
     return result

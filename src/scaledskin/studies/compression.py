@@ -37,7 +37,6 @@ from .observables import (
     metered,
     path_balance,
     scale_contacts,
-    work_done,
 )
 from .size import check_size
 
@@ -335,9 +334,10 @@ class CompressionResult(EnergyBalance):
 
 
 def _result(design, model, path: PathResult, to, steps, settings,
-            crossed=None, control: str = "displacement", dissipated=None,
-            cycle: bool = False, history=None,
-            balance: dict | None = None) -> CompressionResult:
+            crossed, control: str, cycle: bool, history,
+            balance: dict) -> CompressionResult:
+    """The study's result from its path; ``balance`` its energy fields
+    (:func:`~.observables.path_balance`)."""
     pts = path.points
     ev = [p.evaluation for p in pts]
     mid0 = model.midpoint.position(model.q_ref)[1]
@@ -355,11 +355,7 @@ def _result(design, model, path: PathResult, to, steps, settings,
         energy=np.array([e.stored_energy for e in ev]),
         membrane_energy=np.array([e.membrane_energy for e in ev]),
         contact_energy=np.array([e.contact_energy for e in ev]),
-        **(balance if balance is not None else {"work": work_done(
-            model, np.array([p.q for p in pts]).reshape(len(pts), model.n_dof),
-            np.array([e.gradient for e in ev]).reshape(len(pts), model.n_dof)),
-            "dissipated": (np.array(dissipated[:len(pts)]) if dissipated is not None
-                           else np.zeros(len(pts)))}),
+        **balance,
         cycle=bool(cycle),
         mid_deflection=(model.midpoint.heights(np.array([p.q for p in pts])) - mid0
                         if pts else np.zeros(0)),
@@ -546,8 +542,7 @@ def compress(design: Design, to: float, steps: int = 100,
             cycle)
         balance = path_balance(model, problem, path, settings, refine=cycle, meter=meter,
                                dissipated=None if friction is None else friction.log)
-    result = _result(design, model, path, to, steps, settings, crossed, control,
-                     None if friction is None else friction.log, cycle,
+    result = _result(design, model, path, to, steps, settings, crossed, control, cycle,
                      None if friction is None else friction.history, balance)
     if settings.raise_on_failure and result.status is not Status.CONVERGED:
         raise StudyFailed(result)

@@ -43,7 +43,7 @@ from ..model.friction import FrictionPath
 from ..solve.newton import SolverSettings
 from ..solve.path import follow_path
 from ..solve.status import Status
-from .observables import EnergyBalance, metered, path_balance
+from .observables import EnergyBalance, metered, path_balance, stored_energy
 
 __all__ = ["LOOP_SETTINGS", "ProbeLoop", "probe_loop"]
 
@@ -139,8 +139,7 @@ def probe_loop(model: Model, problem_for, q0: np.ndarray, history, start: float,
     return ProbeLoop(
         delta_T_star=(heights - y0) / membrane.length,
         F_T_star=gradients[:, n] * membrane.length**2 / membrane.bending_stiffness,
-        energy=np.array([p.evaluation.stored_energy + p.evaluation.probe_energy
-                         for p in points]),
+        energy=np.array([stored_energy(p.evaluation) for p in points]),
         **balance,
         n_contacts=np.array([p.contacts for p in points], dtype=int),
         snaps=tuple((b - y0) / membrane.length for b in path.bifurcations),
